@@ -1,0 +1,23 @@
+# lfc_target_warnings(target): the project's own targets build with these warnings as errors.
+# Generated code (fastddsgen output) and third-party headers are not held to them.
+function(lfc_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wshadow -Werror)
+endfunction()
+
+# lfc_test(name SOURCES ... LIBS ... [LABELS ...]): a GoogleTest executable registered with CTest,
+# one CTest entry per test case so failures are named.
+function(lfc_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  lfc_target_warnings(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+include(GoogleTest)

@@ -1,0 +1,107 @@
+#pragma once
+// lfc::config: the one way components read YAML configuration.
+//
+// Every key is checked once, at start-up, never in a loop. A bad file ends in ConfigError whose
+// message names the file, the line, the key path and the reason, e.g.
+//   config/lfcd.yaml:12: position.max_tilt_deg: 95 is out of range [0, 60]
+// Unknown keys are errors too (a typo must not silently leave a default in place): a Section
+// remembers which keys were read and finish() rejects the rest.
+//
+// Not real-time safe (allocates, throws): use it before the threads start.
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lfc::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+};
+
+/// A mapping in a YAML document, with the file and key path it came from.
+class Section {
+ public:
+  /// Parses a file; throws ConfigError naming the file on a missing file or a syntax error.
+  static Section load_file(const std::string& path);
+  /// Parses text (tests, embedded defaults); `origin` stands in for the file name in errors.
+  static Section load_string(const std::string& text, const std::string& origin);
+
+  Section(YAML::Node node, std::string file, std::string path);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+  /// A nested mapping; required unless has() was checked.
+  [[nodiscard]] Section section(const std::string& key) const;
+  /// A sequence of mappings.
+  [[nodiscard]] std::vector<Section> sections(const std::string& key) const;
+
+  [[nodiscard]] double number(const std::string& key, Range range = {}) const;
+  [[nodiscard]] double number(const std::string& key, double fallback, Range range) const;
+  [[nodiscard]] std::int64_t integer(const std::string& key, Range range = {}) const;
+  [[nodiscard]] std::int64_t integer(const std::string& key, std::int64_t fallback, Range range) const;
+  [[nodiscard]] bool boolean(const std::string& key) const;
+  [[nodiscard]] bool boolean(const std::string& key, bool fallback) const;
+  [[nodiscard]] std::string text(const std::string& key) const;
+  [[nodiscard]] std::string text(const std::string& key, const std::string& fallback) const;
+  /// A string that must be one of `allowed`.
+  [[nodiscard]] std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
+  [[nodiscard]] std::string choice(const std::string& key, const std::string& fallback,
+                                   const std::vector<std::string>& allowed) const;
+  /// A fixed-length numeric list, e.g. position_m: [0, 0, 1.5].
+  template <std::size_t N>
+  [[nodiscard]] std::array<double, N> numbers(const std::string& key, Range range = {}) const {
+    const auto v = number_list(key, N, range);
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) out[i] = v[i];
+    return out;
+  }
+  template <std::size_t N>
+  [[nodiscard]] std::array<double, N> numbers(const std::string& key, std::array<double, N> fallback,
+                                              Range range) const {
+    return has(key) ? numbers<N>(key, range) : fallback;
+  }
+  /// A numeric list of any length (or exactly `length` when non-zero).
+  [[nodiscard]] std::vector<double> number_list(const std::string& key, std::size_t length = 0,
+                                                Range range = {}) const;
+
+  /// Throws naming every key of this mapping that no accessor read.
+  void finish() const;
+
+  /// Builds the error for `key` of this section: "file:line: path.key: reason".
+  [[nodiscard]] ConfigError error(const std::string& key, const std::string& reason) const;
+
+ private:
+  [[nodiscard]] YAML::Node get(const std::string& key) const;
+  [[nodiscard]] std::string where(const YAML::Node& node) const;
+  [[nodiscard]] std::string key_path(const std::string& key) const;
+  [[nodiscard]] double to_number(const YAML::Node& node, const std::string& key, Range range) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> used_;
+};
+
+/// Resolves a name like "ardrone2" against a folder ("config/vehicles") or returns `name` when
+/// it is a path to an existing file. Throws ConfigError naming both places tried.
+std::string resolve_named_file(const std::string& name, const std::string& folder,
+                               const std::string& referring_file, const std::string& key);
+
+}  // namespace lfc::config

@@ -1,0 +1,1 @@
+lfc_test(test_config SOURCES test_config.cpp LIBS lfc::common)
