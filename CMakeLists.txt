@@ -30,7 +30,7 @@ enable_testing()
 
 # Components, in dependency order. A developer working on a few components can configure with
 # -DLFC_COMPONENTS="common;model" to build only those (and must list their dependencies).
-set(LFC_ALL_COMPONENTS common model control guidance scenario rt can dds lfcd sim bench)
+set(LFC_ALL_COMPONENTS common model control guidance scenario rt can dds flight lfcd sim bench)
 set(LFC_COMPONENTS "${LFC_ALL_COMPONENTS}" CACHE STRING "Components to build")
 
 foreach(component IN LISTS LFC_ALL_COMPONENTS)
