@@ -1,0 +1,42 @@
+#pragma once
+// lfc::flight::LevelDescent: the thrust for a blind, level descent when mocap is gone.
+//
+// Without position feedback the vehicle keeps its attitude level and descends on the last
+// hover-thrust estimate. Thrust alone sets the vertical acceleration, so the descent speed is
+// dead-reckoned from the commanded thrust: a_z = (T - T_hover) / m, starting from the last
+// known vertical velocity, and T steers that estimate to -descent_speed_mps. When the hover
+// estimate is right the real vehicle follows the estimate; the thrust stays within
+// [min_thrust_ratio, max_thrust_ratio] of the hover estimate whatever happens.
+//
+// Units: N, kg, m/s, s. Threading: owned by one thread; start() and step() are RT-safe.
+// The constructor validates the Config and throws std::invalid_argument; not RT-safe.
+
+namespace lfc::flight {
+
+class LevelDescent {
+ public:
+  struct Config {
+    double mass_kg = 0.249;
+    double descent_speed_mps = 0.3;  ///< target sink rate (positive down)
+    double speed_gain_per_s = 2.0;   ///< first-order convergence of the sink rate
+    double min_thrust_ratio = 0.8;   ///< of the hover estimate
+    double max_thrust_ratio = 1.1;
+  };
+
+  explicit LevelDescent(const Config& config);
+
+  /// Starts from the last known vertical velocity (W, z up) and hover thrust. RT-safe.
+  void start(double vel_z_W_mps, double hover_thrust_N) noexcept;
+  /// One step: returns the collective thrust to command for the next dt_s. RT-safe.
+  double step(double dt_s) noexcept;
+
+  [[nodiscard]] double estimated_vel_z_W_mps() const noexcept { return vel_z_est_W_mps_; }
+  [[nodiscard]] double hover_thrust_N() const noexcept { return hover_thrust_N_; }
+
+ private:
+  Config cfg_;
+  double vel_z_est_W_mps_ = 0.0;
+  double hover_thrust_N_ = 0.0;
+};
+
+}  // namespace lfc::flight

@@ -1,0 +1,233 @@
+#pragma once
+// lfc::flight: the flight state machine and the failsafe policy, as a pure step function.
+//
+//   DISARMED --arm (pre-flight checks)--> ARMED --takeoff--> TAKEOFF --reached--> HOLD
+//   HOLD <--mission / hold--> MISSION --complete--> HOLD
+//   TAKEOFF | HOLD | MISSION --land--> LAND --landed--> DISARMED
+//   ARMED --disarm--> DISARMED;  any --kill--> KILLED --disarm--> DISARMED
+//
+// Legal transitions are exactly the ones above plus the failsafes below; anything else is
+// rejected with a Reason. Every transition carries a Reason too, so the daemon can log and
+// publish why the vehicle did what it did.
+//
+// Failsafes (defaults from docs field-numbers: ArduPilot 500 ms external-nav freshness, PX4
+// 1200 ms ESC offline, AP_Periph 200 ms ESC command timeout):
+//   mocap older than mocap_stale_ms (100 ms) in flight -> Action::kLevelDescend (attitude level,
+//     thrust a little below the last hover estimate); the state is kept, so a short glitch that
+//     recovers before mocap_lost_ms resumes what the vehicle was doing;
+//   mocap older than mocap_lost_ms (500 ms) -> LAND, blind (kLevelDescend) until the estimated
+//     touchdown time plus a margin, then DISARMED (motors stopped);
+//   attitude controller (or, in motors mode, the AHRS) offline -> nothing is controllable:
+//     DISARMED, motors stopped;
+//   an ESC offline or unhealthy in flight -> LAND or stop, as configured (esc_failure_action);
+//   deadline misses above deadline_miss_limit within deadline_window_s -> LAND;
+//   the geofence box breached -> HOLD at the fence point for geofence_hold_s, then LAND.
+//
+// Frames and units: world W is ENU (z up), metres, seconds, nanoseconds of CLOCK_MONOTONIC.
+// Threading: a StateMachine is owned by one thread (the reference generator); step() and
+// command() are RT-safe (no allocation, no locks, no exceptions, no I/O). The constructor
+// validates its Config and throws std::invalid_argument naming the field; not RT-safe.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+
+namespace lfc::flight {
+
+enum class State : std::uint8_t { kDisarmed, kArmed, kTakeoff, kHold, kMission, kLand, kKilled };
+
+enum class Command : std::uint8_t { kArm, kDisarm, kTakeoff, kHold, kMission, kLand, kKill };
+
+/// What the control side must do in the current state.
+enum class Action : std::uint8_t {
+  kMotorsOff,       ///< explicit zero commands to every ESC (DISARMED, KILLED)
+  kIdle,            ///< armed on the ground: motors at idle, no position control
+  kTrack,           ///< position loop tracks the reference chosen by Output::target
+  kLevelDescend,    ///< no usable position: attitude level, thrust below the hover estimate
+};
+
+/// The reference the generator should produce while Action::kTrack.
+enum class Target : std::uint8_t {
+  kNone,
+  kTakeoff,   ///< climb from the ground point to Output::point_W_m (takeoff height)
+  kHold,      ///< hold Output::point_W_m
+  kMission,   ///< the LFC trajectory with obstacle avoidance
+  kLand,      ///< descend at land_speed_mps below Output::point_W_m (x, y kept)
+};
+
+enum class Failsafe : std::uint8_t {
+  kNone,
+  kMocapStale,       ///< mocap older than mocap_stale_ms
+  kMocapLost,        ///< mocap older than mocap_lost_ms
+  kAttitudeOffline,  ///< the attitude controller / AHRS node went offline
+  kEscFailure,       ///< an ESC offline or reporting errors
+  kDeadlineMisses,   ///< too many deadline misses in the window
+  kGeofence,         ///< outside the geofence box
+};
+
+enum class Reason : std::uint8_t {
+  kNone,
+  // accepted commands
+  kArmCommand,
+  kDisarmCommand,
+  kTakeoffCommand,
+  kHoldCommand,
+  kMissionCommand,
+  kLandCommand,
+  kKillCommand,
+  // automatic progress
+  kTakeoffReached,
+  kMissionComplete,
+  kLanded,
+  kBlindLandingComplete,
+  kMocapRecovered,
+  // failsafes
+  kMocapStale,
+  kMocapLost,
+  kAttitudeOffline,
+  kEscFailureLand,
+  kEscFailureStop,
+  kDeadlineMisses,
+  kGeofenceBreach,
+  kGeofenceHoldElapsed,
+  // rejections
+  kRejectNotDisarmed,
+  kRejectNotArmed,
+  kRejectNotFlying,
+  kRejectFlying,
+  kRejectNotHolding,
+  kRejectKilled,
+  kRejectAlreadyInState,
+  kRejectMocapNever,
+  kRejectMocapStale,
+  kRejectMocapRate,
+  kRejectAttitudeOffline,
+  kRejectEscOffline,
+  kRejectEscUnhealthy,
+  kRejectOutsideGeofence,
+  kRejectNoMission,
+  kRejectFailsafeActive,
+  kRejectUnknownCommand,
+};
+
+/// A static, human-readable text for each enum value. RT-safe.
+const char* to_string(State s) noexcept;
+const char* to_string(Command c) noexcept;
+const char* to_string(Action a) noexcept;
+const char* to_string(Target t) noexcept;
+const char* to_string(Failsafe f) noexcept;
+const char* to_string(Reason r) noexcept;
+/// True for the kReject* reasons.
+bool is_rejection(Reason r) noexcept;
+
+enum class EscFailureAction : std::uint8_t { kLand, kStop };
+
+struct Config {
+  // Mocap freshness (ms) and rate window (Hz) for arming.
+  double mocap_stale_ms = 100.0;
+  double mocap_lost_ms = 500.0;
+  double mocap_min_rate_hz = 80.0;   ///< Crazyswarm2 warns outside 80-120 Hz
+  double mocap_max_rate_hz = 120.0;
+  // Takeoff and landing.
+  double takeoff_height_m = 1.2;      ///< above the ground point captured at takeoff
+  double takeoff_tolerance_m = 0.05;  ///< |z - target| to call TAKEOFF done
+  double land_speed_mps = 0.3;
+  double landed_height_m = 0.05;      ///< above the ground point
+  double landed_speed_mps = 0.1;      ///< |v| below this, for landed_time_s
+  double landed_time_s = 0.5;
+  // Blind descent (no mocap): speed used to estimate the time to the ground, plus a margin.
+  double blind_descent_speed_mps = 0.3;
+  double blind_landing_margin_s = 2.0;
+  // Failures.
+  EscFailureAction esc_failure_action = EscFailureAction::kLand;
+  std::uint32_t deadline_miss_limit = 5;  ///< more than this many in the window -> LAND
+  double deadline_window_s = 1.0;
+  // Geofence box in W (m); hold at the fence for geofence_hold_s, then land.
+  Eigen::Vector3d geofence_min_W_m{-3.0, -3.0, -0.5};
+  Eigen::Vector3d geofence_max_W_m{3.0, 3.0, 2.5};
+  double geofence_hold_s = 2.0;
+};
+
+/// Everything the state machine looks at, sampled once per step. Unset means "not known":
+/// mocap_received false makes the position fields meaningless.
+struct Inputs {
+  std::int64_t now_ns = 0;
+  bool mocap_received = false;        ///< at least one valid sample since start
+  std::int64_t mocap_age_ns = 0;      ///< now - arrival of the latest valid sample
+  double mocap_rate_hz = 0.0;         ///< measured arrival rate
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
+  bool attitude_online = false;       ///< attitude controller (attitude mode) / AHRS (motors mode)
+  bool escs_online = false;           ///< every configured ESC reported within its timeout
+  bool escs_healthy = false;          ///< and none reports an error
+  std::uint64_t deadline_misses = 0;  ///< cumulative count from the deadline monitor
+  bool mission_loaded = false;
+  bool mission_complete = false;
+};
+
+struct Transition {
+  State from = State::kDisarmed;
+  State to = State::kDisarmed;
+  Reason reason = Reason::kNone;
+  std::int64_t stamp_ns = 0;
+};
+
+struct Output {
+  State state = State::kDisarmed;
+  Action action = Action::kMotorsOff;
+  Target target = Target::kNone;
+  Failsafe failsafe = Failsafe::kNone;
+  /// Takeoff target, hold point, fence point or landing point (x, y used), in W.
+  Eigen::Vector3d point_W_m = Eigen::Vector3d::Zero();
+  /// Ground height captured at arming (W z of the vehicle on the ground).
+  double ground_z_m = 0.0;
+  /// Incremented on every transition; compare to see whether `last` is new.
+  std::uint32_t transitions = 0;
+  Transition last{};
+};
+
+/// The answer to a command: accepted (with the transition it caused) or rejected with why.
+struct CommandResult {
+  bool accepted = false;
+  Reason reason = Reason::kNone;
+};
+
+class StateMachine {
+ public:
+  explicit StateMachine(const Config& config);
+  StateMachine(const StateMachine&) = default;
+  StateMachine& operator=(const StateMachine&) = default;
+
+  /// Applies an operator command against the latest inputs. RT-safe.
+  CommandResult command(Command c, const Inputs& in) noexcept;
+  /// Advances automatic transitions and failsafes. Call at the generator's rate. RT-safe.
+  const Output& step(const Inputs& in) noexcept;
+
+  [[nodiscard]] const Output& output() const noexcept { return out_; }
+  [[nodiscard]] const Config& config() const noexcept { return cfg_; }
+
+ private:
+  void go(State to, Reason why, std::int64_t now_ns) noexcept;
+  void set_track(Target t, const Eigen::Vector3d& point) noexcept;
+  [[nodiscard]] Reason preflight(const Inputs& in) const noexcept;
+  [[nodiscard]] bool flying() const noexcept;
+  [[nodiscard]] bool inside_fence(const Eigen::Vector3d& p) const noexcept;
+  [[nodiscard]] bool mocap_fresh(const Inputs& in) const noexcept;
+  void start_blind_landing(const Inputs& in) noexcept;
+  void update_deadline_window(const Inputs& in) noexcept;
+
+  Config cfg_;
+  Output out_;
+  Eigen::Vector3d last_pos_W_m_ = Eigen::Vector3d::Zero();
+  bool have_last_pos_ = false;
+  std::int64_t landed_since_ns_ = -1;
+  std::int64_t blind_until_ns_ = 0;
+  std::int64_t fence_hold_until_ns_ = 0;
+  std::int64_t window_start_ns_ = -1;
+  std::uint64_t window_start_misses_ = 0;
+  bool deadline_tripped_ = false;
+  Action saved_action_ = Action::kTrack;  ///< restored when stale mocap recovers
+  Failsafe saved_failsafe_ = Failsafe::kNone;
+};
+
+}  // namespace lfc::flight

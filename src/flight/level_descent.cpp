@@ -1,0 +1,42 @@
+#include "lfc/flight/level_descent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace lfc::flight {
+
+namespace {
+void require(bool ok, const char* field, const char* why) {
+  if (!ok) throw std::invalid_argument(std::string("LevelDescent::Config.") + field + ": " + why);
+}
+}  // namespace
+
+LevelDescent::LevelDescent(const Config& config) : cfg_(config) {
+  require(std::isfinite(cfg_.mass_kg) && cfg_.mass_kg > 0.0, "mass_kg", "must be > 0");
+  require(std::isfinite(cfg_.descent_speed_mps) && cfg_.descent_speed_mps > 0.0, "descent_speed_mps", "must be > 0");
+  require(std::isfinite(cfg_.speed_gain_per_s) && cfg_.speed_gain_per_s > 0.0, "speed_gain_per_s", "must be > 0");
+  require(cfg_.min_thrust_ratio > 0.0 && cfg_.min_thrust_ratio < 1.0, "min_thrust_ratio", "must be in (0, 1)");
+  require(cfg_.max_thrust_ratio > 1.0 && cfg_.max_thrust_ratio < 2.0, "max_thrust_ratio", "must be in (1, 2)");
+}
+
+void LevelDescent::start(double vel_z_W_mps, double hover_thrust_N) noexcept {
+  vel_z_est_W_mps_ = std::isfinite(vel_z_W_mps) ? vel_z_W_mps : 0.0;
+  // A broken estimate must not zero the thrust: fall back to weight.
+  hover_thrust_N_ = (std::isfinite(hover_thrust_N) && hover_thrust_N > 0.0) ? hover_thrust_N
+                                                                             : cfg_.mass_kg * 9.81;
+}
+
+double LevelDescent::step(double dt_s) noexcept {
+  if (!std::isfinite(dt_s) || dt_s < 0.0) dt_s = 0.0;
+  dt_s = std::min(dt_s, 0.1);
+  const double accel_cmd = cfg_.speed_gain_per_s * (-cfg_.descent_speed_mps - vel_z_est_W_mps_);
+  const double thrust = std::clamp(hover_thrust_N_ + cfg_.mass_kg * accel_cmd,
+                                   cfg_.min_thrust_ratio * hover_thrust_N_,
+                                   cfg_.max_thrust_ratio * hover_thrust_N_);
+  vel_z_est_W_mps_ += (thrust - hover_thrust_N_) / cfg_.mass_kg * dt_s;
+  return thrust;
+}
+
+}  // namespace lfc::flight

@@ -1,0 +1,653 @@
+// Tests of lfc::flight::StateMachine: every transition, every rejection with its reason, every
+// failsafe at its threshold (just below: nothing; just above: the failsafe).
+#include "lfc/flight/state_machine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace lfc::flight {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+class FlightTest : public ::testing::Test {
+ protected:
+  explicit FlightTest(Config c = Config{}) : cfg(c), sm(c) {}
+
+  /// Healthy inputs at the current time: fresh mocap at 100 Hz, nodes online.
+  Inputs good() const {
+    Inputs in;
+    in.now_ns = now_ns;
+    in.mocap_received = true;
+    in.mocap_age_ns = 5 * kMs;
+    in.mocap_rate_hz = 100.0;
+    in.pos_W_m = pos;
+    in.vel_W_mps = vel;
+    in.attitude_online = true;
+    in.escs_online = true;
+    in.escs_healthy = true;
+    in.mission_loaded = true;
+    return in;
+  }
+
+  /// Advances time by dt and steps with `in` stamped at the new time.
+  const Output& run(Inputs in, std::int64_t dt_ns = 10 * kMs) {
+    now_ns += dt_ns;
+    in.now_ns = now_ns;
+    return sm.step(in);
+  }
+
+  CommandResult cmd(Command c) { return sm.command(c, good()); }
+
+  void to_armed() { ASSERT_TRUE(cmd(Command::kArm).accepted); }
+  void to_takeoff() {
+    to_armed();
+    ASSERT_TRUE(cmd(Command::kTakeoff).accepted);
+  }
+  void to_hold() {
+    to_takeoff();
+    pos.z() = 1.2;
+    run(good());
+    ASSERT_EQ(sm.output().state, State::kHold);
+  }
+  void to_mission() {
+    to_hold();
+    ASSERT_TRUE(cmd(Command::kMission).accepted);
+  }
+  void to_land() {
+    to_hold();
+    ASSERT_TRUE(cmd(Command::kLand).accepted);
+  }
+  void to_killed() { ASSERT_TRUE(cmd(Command::kKill).accepted); }
+  void to_state(State s) {
+    switch (s) {
+      case State::kDisarmed: break;
+      case State::kArmed: to_armed(); break;
+      case State::kTakeoff: to_takeoff(); break;
+      case State::kHold: to_hold(); break;
+      case State::kMission: to_mission(); break;
+      case State::kLand: to_land(); break;
+      case State::kKilled: to_killed(); break;
+    }
+    ASSERT_EQ(sm.output().state, s);
+  }
+
+  void expect_reject(Command c, Inputs in, Reason why) {
+    const State before = sm.output().state;
+    const auto r = sm.command(c, in);
+    EXPECT_FALSE(r.accepted) << to_string(c);
+    EXPECT_EQ(r.reason, why) << to_string(c) << ": got '" << to_string(r.reason) << "'";
+    EXPECT_TRUE(is_rejection(r.reason));
+    EXPECT_EQ(sm.output().state, before);
+  }
+
+  Config cfg;
+  StateMachine sm;
+  std::int64_t now_ns = 1'000'000'000;
+  Eigen::Vector3d pos{0.5, -0.5, 0.0};
+  Eigen::Vector3d vel{0.0, 0.0, 0.0};
+};
+
+// ---- transitions -----------------------------------------------------------------------------
+
+TEST_F(FlightTest, StartsDisarmedWithMotorsOff) {
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+  EXPECT_EQ(sm.output().transitions, 0u);
+}
+
+TEST_F(FlightTest, ArmPassesPreflightAndIdles) {
+  const auto r = cmd(Command::kArm);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.reason, Reason::kArmCommand);
+  EXPECT_EQ(sm.output().state, State::kArmed);
+  EXPECT_EQ(sm.output().action, Action::kIdle);
+  EXPECT_EQ(sm.output().last.from, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.to, State::kArmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kArmCommand);
+  EXPECT_EQ(sm.output().last.stamp_ns, now_ns);
+  EXPECT_EQ(sm.output().transitions, 1u);
+}
+
+TEST_F(FlightTest, DisarmFromArmed) {
+  to_armed();
+  const auto r = cmd(Command::kDisarm);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kDisarmCommand);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+}
+
+TEST_F(FlightTest, TakeoffTargetsTakeoffHeightAboveTheGround) {
+  pos.z() = 0.03;
+  to_armed();
+  const auto r = cmd(Command::kTakeoff);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(sm.output().state, State::kTakeoff);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().target, Target::kTakeoff);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.z(), 0.03 + cfg.takeoff_height_m);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.x(), 0.5);
+  EXPECT_DOUBLE_EQ(sm.output().ground_z_m, 0.03);
+}
+
+TEST_F(FlightTest, TakeoffReachedOnlyWithinTolerance) {
+  to_takeoff();
+  pos.z() = 1.2 - 0.06;
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kTakeoff);
+  pos.z() = 1.2 - 0.04;
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().last.reason, Reason::kTakeoffReached);
+  EXPECT_EQ(sm.output().target, Target::kHold);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.z(), 1.2);
+}
+
+TEST_F(FlightTest, MissionFromHoldAndBackOnCompletion) {
+  to_hold();
+  const auto r = cmd(Command::kMission);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().target, Target::kMission);
+  auto in = good();
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kMission);
+  in.mission_complete = true;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().last.reason, Reason::kMissionComplete);
+}
+
+TEST_F(FlightTest, HoldFromMissionHoldsWhereTheVehicleIs) {
+  to_mission();
+  pos = {1.0, 1.0, 1.1};
+  const auto r = cmd(Command::kHold);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().point_W_m, pos);
+}
+
+TEST_F(FlightTest, HoldFromTakeoffAndFromLand) {
+  to_takeoff();
+  EXPECT_TRUE(cmd(Command::kHold).accepted);
+  EXPECT_EQ(sm.output().state, State::kHold);
+  ASSERT_TRUE(cmd(Command::kLand).accepted);
+  EXPECT_TRUE(cmd(Command::kHold).accepted);
+  EXPECT_EQ(sm.output().state, State::kHold);
+}
+
+TEST_F(FlightTest, LandDescendsBelowCurrentPointToTheGround) {
+  to_hold();
+  pos = {0.7, 0.1, 1.2};
+  ASSERT_TRUE(cmd(Command::kLand).accepted);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().target, Target::kLand);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.x(), 0.7);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.z(), sm.output().ground_z_m);
+}
+
+TEST_F(FlightTest, LandedNeedsLowStillAndTime) {
+  to_land();
+  pos.z() = cfg.landed_height_m + 0.01;
+  run(good(), 1000 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);  // too high
+  pos.z() = 0.02;
+  vel.z() = -0.2;
+  run(good(), 1000 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);  // too fast
+  vel.z() = 0.0;
+  run(good());
+  run(good(), 400 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);  // not long enough (0.4 s < 0.5 s)
+  run(good(), 100 * kMs);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kLanded);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+}
+
+TEST_F(FlightTest, KillFromEveryStateStopsTheMotors) {
+  for (State s : {State::kDisarmed, State::kArmed, State::kTakeoff, State::kHold, State::kMission, State::kLand}) {
+    SCOPED_TRACE(to_string(s));
+    sm = StateMachine(cfg);
+    pos = {0.5, -0.5, 0.0};
+    to_state(s);
+    const auto r = cmd(Command::kKill);
+    EXPECT_TRUE(r.accepted);
+    EXPECT_EQ(r.reason, Reason::kKillCommand);
+    EXPECT_EQ(sm.output().state, State::kKilled);
+    EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+    EXPECT_EQ(sm.output().last.from, s);
+    EXPECT_EQ(sm.output().last.reason, Reason::kKillCommand);
+  }
+}
+
+TEST_F(FlightTest, KillWorksEvenWithEveryInputBad) {
+  to_hold();
+  Inputs bad;  // nothing received, nothing online
+  bad.now_ns = now_ns;
+  EXPECT_TRUE(sm.command(Command::kKill, bad).accepted);
+  EXPECT_EQ(sm.output().state, State::kKilled);
+}
+
+TEST_F(FlightTest, DisarmResetsKilled) {
+  to_killed();
+  EXPECT_TRUE(cmd(Command::kDisarm).accepted);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+}
+
+TEST_F(FlightTest, KilledStaysKilledOnStep) {
+  to_hold();
+  to_killed();
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kKilled);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+}
+
+// The full command table: what each state accepts, and the reason for everything else.
+TEST_F(FlightTest, CommandTableEveryStateEveryCommand) {
+  using P = std::pair<State, Command>;
+  const std::map<P, State> accepted = {
+      {{State::kDisarmed, Command::kArm}, State::kArmed},
+      {{State::kArmed, Command::kDisarm}, State::kDisarmed},
+      {{State::kArmed, Command::kTakeoff}, State::kTakeoff},
+      {{State::kTakeoff, Command::kHold}, State::kHold},
+      {{State::kTakeoff, Command::kLand}, State::kLand},
+      {{State::kHold, Command::kMission}, State::kMission},
+      {{State::kHold, Command::kLand}, State::kLand},
+      {{State::kMission, Command::kHold}, State::kHold},
+      {{State::kMission, Command::kLand}, State::kLand},
+      {{State::kLand, Command::kHold}, State::kHold},
+      {{State::kKilled, Command::kDisarm}, State::kDisarmed},
+  };
+  const std::map<P, Reason> rejected = {
+      {{State::kDisarmed, Command::kDisarm}, Reason::kRejectAlreadyInState},
+      {{State::kDisarmed, Command::kTakeoff}, Reason::kRejectNotArmed},
+      {{State::kDisarmed, Command::kHold}, Reason::kRejectNotFlying},
+      {{State::kDisarmed, Command::kMission}, Reason::kRejectNotFlying},
+      {{State::kDisarmed, Command::kLand}, Reason::kRejectNotFlying},
+      {{State::kArmed, Command::kArm}, Reason::kRejectNotDisarmed},
+      {{State::kArmed, Command::kHold}, Reason::kRejectNotFlying},
+      {{State::kArmed, Command::kMission}, Reason::kRejectNotFlying},
+      {{State::kArmed, Command::kLand}, Reason::kRejectNotFlying},
+      {{State::kTakeoff, Command::kArm}, Reason::kRejectNotDisarmed},
+      {{State::kTakeoff, Command::kDisarm}, Reason::kRejectFlying},
+      {{State::kTakeoff, Command::kTakeoff}, Reason::kRejectFlying},
+      {{State::kTakeoff, Command::kMission}, Reason::kRejectNotHolding},
+      {{State::kHold, Command::kArm}, Reason::kRejectNotDisarmed},
+      {{State::kHold, Command::kDisarm}, Reason::kRejectFlying},
+      {{State::kHold, Command::kTakeoff}, Reason::kRejectFlying},
+      {{State::kHold, Command::kHold}, Reason::kRejectAlreadyInState},
+      {{State::kMission, Command::kArm}, Reason::kRejectNotDisarmed},
+      {{State::kMission, Command::kDisarm}, Reason::kRejectFlying},
+      {{State::kMission, Command::kTakeoff}, Reason::kRejectFlying},
+      {{State::kMission, Command::kMission}, Reason::kRejectAlreadyInState},
+      {{State::kLand, Command::kArm}, Reason::kRejectNotDisarmed},
+      {{State::kLand, Command::kDisarm}, Reason::kRejectFlying},
+      {{State::kLand, Command::kTakeoff}, Reason::kRejectFlying},
+      {{State::kLand, Command::kMission}, Reason::kRejectNotHolding},
+      {{State::kLand, Command::kLand}, Reason::kRejectAlreadyInState},
+      {{State::kKilled, Command::kArm}, Reason::kRejectKilled},
+      {{State::kKilled, Command::kTakeoff}, Reason::kRejectKilled},
+      {{State::kKilled, Command::kHold}, Reason::kRejectKilled},
+      {{State::kKilled, Command::kMission}, Reason::kRejectKilled},
+      {{State::kKilled, Command::kLand}, Reason::kRejectKilled},
+  };
+  const State states[] = {State::kDisarmed, State::kArmed, State::kTakeoff, State::kHold,
+                          State::kMission, State::kLand, State::kKilled};
+  const Command commands[] = {Command::kArm, Command::kDisarm, Command::kTakeoff, Command::kHold,
+                              Command::kMission, Command::kLand};
+  for (State s : states) {
+    for (Command c : commands) {
+      SCOPED_TRACE(std::string(to_string(s)) + " + " + to_string(c));
+      sm = StateMachine(cfg);
+      pos = {0.5, -0.5, 0.0};
+      to_state(s);
+      const auto it = accepted.find({s, c});
+      if (it != accepted.end()) {
+        const auto r = cmd(c);
+        EXPECT_TRUE(r.accepted) << to_string(r.reason);
+        EXPECT_FALSE(is_rejection(r.reason));
+        EXPECT_EQ(sm.output().state, it->second);
+        EXPECT_EQ(sm.output().last.from, s);
+      } else {
+        ASSERT_TRUE(rejected.count({s, c})) << "table misses this pair";
+        expect_reject(c, good(), rejected.at({s, c}));
+      }
+    }
+  }
+}
+
+// ---- pre-flight checks -----------------------------------------------------------------------
+
+TEST_F(FlightTest, ArmRejectedWithoutAnyMocap) {
+  auto in = good();
+  in.mocap_received = false;
+  expect_reject(Command::kArm, in, Reason::kRejectMocapNever);
+}
+
+TEST_F(FlightTest, ArmMocapAgeThresholdIs100ms) {
+  auto in = good();
+  in.mocap_age_ns = 100 * kMs;
+  EXPECT_TRUE(sm.command(Command::kArm, in).accepted);
+  sm = StateMachine(cfg);
+  in.mocap_age_ns = 101 * kMs;
+  expect_reject(Command::kArm, in, Reason::kRejectMocapStale);
+}
+
+TEST_F(FlightTest, ArmMocapRateWindow) {
+  auto in = good();
+  in.mocap_rate_hz = 79.9;
+  expect_reject(Command::kArm, in, Reason::kRejectMocapRate);
+  in.mocap_rate_hz = 120.1;
+  expect_reject(Command::kArm, in, Reason::kRejectMocapRate);
+  in.mocap_rate_hz = std::numeric_limits<double>::quiet_NaN();
+  expect_reject(Command::kArm, in, Reason::kRejectMocapRate);
+  in.mocap_rate_hz = 80.0;
+  EXPECT_TRUE(sm.command(Command::kArm, in).accepted);
+}
+
+TEST_F(FlightTest, ArmRejectedWithNaNPose) {
+  auto in = good();
+  in.pos_W_m.x() = std::numeric_limits<double>::quiet_NaN();
+  expect_reject(Command::kArm, in, Reason::kRejectMocapStale);
+}
+
+TEST_F(FlightTest, ArmRejectedWithAttitudeOffline) {
+  auto in = good();
+  in.attitude_online = false;
+  expect_reject(Command::kArm, in, Reason::kRejectAttitudeOffline);
+}
+
+TEST_F(FlightTest, ArmRejectedWithEscOffline) {
+  auto in = good();
+  in.escs_online = false;
+  expect_reject(Command::kArm, in, Reason::kRejectEscOffline);
+}
+
+TEST_F(FlightTest, ArmRejectedWithEscUnhealthy) {
+  auto in = good();
+  in.escs_healthy = false;
+  expect_reject(Command::kArm, in, Reason::kRejectEscUnhealthy);
+}
+
+TEST_F(FlightTest, ArmRejectedOutsideGeofence) {
+  auto in = good();
+  in.pos_W_m.x() = 3.01;
+  expect_reject(Command::kArm, in, Reason::kRejectOutsideGeofence);
+}
+
+TEST_F(FlightTest, TakeoffRechecksPreflight) {
+  to_armed();
+  auto in = good();
+  in.escs_healthy = false;
+  expect_reject(Command::kTakeoff, in, Reason::kRejectEscUnhealthy);
+}
+
+TEST_F(FlightTest, MissionRejectedWithoutMission) {
+  to_hold();
+  auto in = good();
+  in.mission_loaded = false;
+  expect_reject(Command::kMission, in, Reason::kRejectNoMission);
+}
+
+TEST_F(FlightTest, ArmedDisarmsWhenAChecksFailsOnTheGround) {
+  to_armed();
+  auto in = good();
+  in.escs_online = false;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kEscFailureStop);
+}
+
+// ---- failsafes -------------------------------------------------------------------------------
+
+TEST_F(FlightTest, MocapStaleAt100msDescendsLevelAndKeepsState) {
+  to_mission();
+  auto in = good();
+  in.mocap_age_ns = 100 * kMs;
+  run(in);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  in.mocap_age_ns = 101 * kMs;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kMocapStale);
+  EXPECT_EQ(sm.output().action, Action::kLevelDescend);
+  EXPECT_EQ(sm.output().last.reason, Reason::kMocapStale);
+}
+
+TEST_F(FlightTest, MocapRecoveredBefore500msResumes) {
+  to_mission();
+  auto in = good();
+  in.mocap_age_ns = 400 * kMs;
+  run(in);
+  ASSERT_EQ(sm.output().action, Action::kLevelDescend);
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().target, Target::kMission);
+  EXPECT_EQ(sm.output().last.reason, Reason::kMocapRecovered);
+}
+
+TEST_F(FlightTest, HoldRejectedWhileMocapStale) {
+  to_mission();
+  auto in = good();
+  in.mocap_age_ns = 200 * kMs;
+  run(in);
+  expect_reject(Command::kHold, in, Reason::kRejectFailsafeActive);
+}
+
+TEST_F(FlightTest, MocapLostAfter500msLandsBlindThenStops) {
+  to_hold();  // at z = 1.2 above ground 0
+  auto in = good();
+  in.mocap_age_ns = 500 * kMs;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kMocapStale);
+  in.mocap_age_ns = 501 * kMs;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kMocapLost);
+  EXPECT_EQ(sm.output().action, Action::kLevelDescend);
+  EXPECT_EQ(sm.output().last.reason, Reason::kMocapLost);
+  // 1.2 m at 0.3 m/s = 4 s, plus a 2 s margin.
+  run(in, 5990 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  run(in, 20 * kMs);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kBlindLandingComplete);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+}
+
+TEST_F(FlightTest, MocapBackDuringBlindLandingFinishesUnderPositionControl) {
+  to_hold();
+  auto in = good();
+  in.mocap_age_ns = 600 * kMs;
+  run(in);
+  ASSERT_EQ(sm.output().state, State::kLand);
+  pos = {0.6, -0.4, 0.8};
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().target, Target::kLand);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.x(), 0.6);
+  EXPECT_EQ(sm.output().last.reason, Reason::kMocapRecovered);
+}
+
+TEST_F(FlightTest, LandCommandDuringStaleMocapTakesEffectWhenPositionReturns) {
+  to_mission();
+  auto in = good();
+  in.mocap_age_ns = 200 * kMs;
+  run(in);
+  ASSERT_TRUE(sm.command(Command::kLand, in).accepted);
+  EXPECT_EQ(sm.output().action, Action::kLevelDescend);
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().target, Target::kLand);
+}
+
+TEST_F(FlightTest, NaNPoseInFlightCountsAsStale) {
+  to_hold();
+  auto in = good();
+  in.pos_W_m.z() = std::numeric_limits<double>::quiet_NaN();
+  in.mocap_age_ns = 0;
+  run(in);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kMocapStale);
+  EXPECT_EQ(sm.output().action, Action::kLevelDescend);
+}
+
+TEST_F(FlightTest, AttitudeOfflineInFlightStopsTheMotors) {
+  to_mission();
+  auto in = good();
+  in.attitude_online = false;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kAttitudeOffline);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAttitudeOffline);
+}
+
+TEST_F(FlightTest, EscFailureLandsByDefault) {
+  to_mission();
+  auto in = good();
+  in.escs_online = false;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kEscFailure);
+  EXPECT_EQ(sm.output().target, Target::kLand);
+  EXPECT_EQ(sm.output().last.reason, Reason::kEscFailureLand);
+  // The landing completes even though the ESC stays offline.
+  pos.z() = 0.0;
+  in = good();
+  in.escs_online = false;
+  run(in);
+  run(in, 600 * kMs);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kLanded);
+}
+
+class FlightStopOnEsc : public FlightTest {
+ protected:
+  static Config stop_config() {
+    Config c;
+    c.esc_failure_action = EscFailureAction::kStop;
+    return c;
+  }
+  FlightStopOnEsc() : FlightTest(stop_config()) {}
+};
+
+TEST_F(FlightStopOnEsc, EscFailureStopsWhenConfigured) {
+  to_hold();
+  auto in = good();
+  in.escs_healthy = false;
+  run(in);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+  EXPECT_EQ(sm.output().last.reason, Reason::kEscFailureStop);
+}
+
+TEST_F(FlightTest, DeadlineMissesAboveLimitInWindowLand) {
+  to_mission();
+  auto in = good();
+  in.deadline_misses = 0;
+  run(in);
+  in.deadline_misses = 5;  // the limit: allowed
+  run(in, 100 * kMs);
+  EXPECT_EQ(sm.output().state, State::kMission);
+  in.deadline_misses = 6;
+  run(in, 100 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kDeadlineMisses);
+  EXPECT_EQ(sm.output().last.reason, Reason::kDeadlineMisses);
+}
+
+TEST_F(FlightTest, DeadlineMissesSpreadOverWindowsAreTolerated) {
+  to_mission();
+  auto in = good();
+  for (int i = 0; i < 20; ++i) {
+    in.deadline_misses += 3;
+    run(in, 1100 * kMs);
+  }
+  EXPECT_EQ(sm.output().state, State::kMission);
+}
+
+TEST_F(FlightTest, GeofenceBreachHoldsAtTheFenceThenLands) {
+  to_mission();
+  pos = {3.2, 0.4, 1.2};
+  run(good());
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kGeofence);
+  EXPECT_EQ(sm.output().last.reason, Reason::kGeofenceBreach);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.x(), 3.0);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.y(), 0.4);
+  expect_reject(Command::kMission, good(), Reason::kRejectFailsafeActive);
+  run(good(), 1990 * kMs);
+  EXPECT_EQ(sm.output().state, State::kHold);
+  run(good(), 20 * kMs);
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().last.reason, Reason::kGeofenceHoldElapsed);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.x(), 3.0);
+}
+
+TEST_F(FlightTest, GeofenceAltitudeCeiling) {
+  to_hold();
+  pos.z() = 2.51;
+  run(good());
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kGeofence);
+  EXPECT_DOUBLE_EQ(sm.output().point_W_m.z(), 2.5);
+}
+
+TEST_F(FlightTest, ArmClearsThePreviousFailsafe) {
+  to_mission();
+  auto in = good();
+  in.attitude_online = false;
+  run(in);
+  ASSERT_EQ(sm.output().failsafe, Failsafe::kAttitudeOffline);
+  pos.z() = 0.0;
+  ASSERT_TRUE(cmd(Command::kArm).accepted);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
+}
+
+TEST(FlightNames, EveryReasonHasADistinctText) {
+  std::set<std::string> seen;
+  for (int r = 0; r <= static_cast<int>(Reason::kRejectUnknownCommand); ++r) {
+    const std::string text = to_string(static_cast<Reason>(r));
+    EXPECT_NE(text, "?") << r;
+    EXPECT_TRUE(seen.insert(text).second) << "duplicate: " << text;
+  }
+}
+
+TEST(FlightConfig, RejectsLostBeforeStale) {
+  Config c;
+  c.mocap_lost_ms = 50.0;
+  try {
+    StateMachine sm(c);
+    FAIL() << "accepted a bad config";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "flight::Config.mocap_lost_ms: must be > mocap_stale_ms");
+  }
+}
+
+TEST(FlightConfig, RejectsInvertedGeofence) {
+  Config c;
+  c.geofence_min_W_m.z() = 3.0;
+  try {
+    StateMachine sm(c);
+    FAIL() << "accepted a bad config";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "flight::Config.geofence_max_W_m: must be finite and > geofence_min_W_m on every axis");
+  }
+}
+
+}  // namespace
+}  // namespace lfc::flight
