@@ -1,0 +1,61 @@
+#pragma once
+// lfc::lfcd::DaemonConfig: everything lfcd reads from config/lfcd.yaml, validated once at
+// start-up. config/lfcd.yaml documents every key with its unit; this header is the schema.
+//
+// A bad file ends in lfc::config::ConfigError "file:line: key.path: reason" (unknown keys are
+// errors too); lfcd prints it and exits with status 2. Not RT-safe (allocates, throws).
+
+#include "lfc/common/config.hpp"
+#include "lfc/flight/level_descent.hpp"
+#include "lfc/flight/state_machine.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lfc::lfcd {
+
+/// What the CAN interface thread sends.
+enum class OutputMode : std::uint8_t {
+  kAttitude,  ///< lfc.AttitudeSetpoint to the flight controller's onboard attitude loop
+  kMotors,    ///< lfcd runs the attitude loop itself on ahrs.Solution, sends esc.RawCommand
+};
+const char* to_string(OutputMode m) noexcept;
+
+struct CanConfig {
+  std::string interface = "vcan0";
+  std::uint8_t node_id = 100;          ///< lfcd's own DroneCAN node ID (1..127)
+  std::uint8_t fc_node_id = 10;        ///< flight controller: ahrs.Solution, attitude loop
+  std::vector<std::uint8_t> esc_node_ids{20, 21, 22, 23};  ///< ESC i is esc_index i
+  std::uint8_t command_priority = 0;   ///< 0 = highest (PX4 sends RawCommand at 0)
+  double ahrs_timeout_ms = 100.0;      ///< ahrs.Solution older than this: attitude offline
+  double node_offline_ms = 3000.0;     ///< NodeStatus silence: node offline (DroneCAN spec)
+  double esc_status_timeout_ms = 1200.0;  ///< esc.Status older than this: ESC offline (PX4)
+  std::uint32_t esc_max_error_increase = 10;  ///< error_count growth per second above: unhealthy
+  double idle_command = 0.05;          ///< motor command fraction [0, 1] while ARMED on the ground
+};
+
+struct TelemetryConfig {
+  double rate_hz = 20.0;        ///< odom, reference, setpoint, mode, health publication rate
+  double stats_log_period_s = 10.0;  ///< a one-line thread statistics log every so often
+};
+
+/// The whole daemon configuration. Sections owned by other components are parsed by their own
+/// from_section() functions and stored here as the raw Section until the daemon builds them.
+struct DaemonConfig {
+  std::string file;
+  OutputMode output_mode = OutputMode::kAttitude;
+  flight::Config flight;
+  flight::LevelDescent::Config descent;
+  CanConfig can;
+  TelemetryConfig telemetry;
+  std::string stats_file;  ///< "" = none; written at exit (JSON: deadline misses, latencies)
+};
+
+/// Parsers of the daemon's own sections (each calls finish() on its section).
+flight::Config flight_config_from_section(const config::Section& s);
+flight::LevelDescent::Config descent_config_from_section(const config::Section& s, double mass_kg);
+CanConfig can_config_from_section(const config::Section& s);
+TelemetryConfig telemetry_config_from_section(const config::Section& s);
+
+}  // namespace lfc::lfcd

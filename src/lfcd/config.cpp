@@ -1,0 +1,136 @@
+#include "lfc/lfcd/config.hpp"
+
+#include <stdexcept>
+
+namespace lfc::lfcd {
+
+namespace {
+
+using config::Range;
+using config::Section;
+
+constexpr Range kPositive{1e-9, 1e9};
+
+Eigen::Vector3d vec3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+std::uint8_t node_id(const Section& s, const std::string& key, std::int64_t fallback) {
+  return static_cast<std::uint8_t>(s.integer(key, fallback, Range{1, 127}));
+}
+
+}  // namespace
+
+const char* to_string(OutputMode m) noexcept {
+  return m == OutputMode::kMotors ? "motors" : "attitude";
+}
+
+flight::Config flight_config_from_section(const Section& s) {
+  flight::Config c;
+  c.mocap_stale_ms = s.number("mocap_stale_ms", c.mocap_stale_ms, Range{1, 10000});
+  c.mocap_lost_ms = s.number("mocap_lost_ms", c.mocap_lost_ms, Range{1, 10000});
+  if (c.mocap_lost_ms <= c.mocap_stale_ms) {
+    throw s.error("mocap_lost_ms", "must be greater than mocap_stale_ms (" +
+                                       std::to_string(static_cast<int>(c.mocap_stale_ms)) + ")");
+  }
+  c.mocap_min_rate_hz = s.number("mocap_min_rate_hz", c.mocap_min_rate_hz, Range{1, 1000});
+  c.mocap_max_rate_hz = s.number("mocap_max_rate_hz", c.mocap_max_rate_hz, Range{1, 1000});
+  if (c.mocap_max_rate_hz <= c.mocap_min_rate_hz) {
+    throw s.error("mocap_max_rate_hz", "must be greater than mocap_min_rate_hz");
+  }
+  c.takeoff_height_m = s.number("takeoff_height_m", c.takeoff_height_m, Range{0.1, 10});
+  c.takeoff_tolerance_m = s.number("takeoff_tolerance_m", c.takeoff_tolerance_m, Range{0.01, 1});
+  c.land_speed_mps = s.number("land_speed_mps", c.land_speed_mps, Range{0.05, 2});
+  c.landed_height_m = s.number("landed_height_m", c.landed_height_m, Range{0.01, 1});
+  c.landed_speed_mps = s.number("landed_speed_mps", c.landed_speed_mps, Range{0.01, 1});
+  c.landed_time_s = s.number("landed_time_s", c.landed_time_s, Range{0, 10});
+  c.blind_descent_speed_mps = s.number("blind_descent_speed_mps", c.blind_descent_speed_mps, Range{0.05, 1});
+  c.blind_landing_margin_s = s.number("blind_landing_margin_s", c.blind_landing_margin_s, Range{0, 30});
+  c.esc_failure_action = s.choice("esc_failure_action", "land", {"land", "stop"}) == "stop"
+                             ? flight::EscFailureAction::kStop
+                             : flight::EscFailureAction::kLand;
+  c.deadline_miss_limit =
+      static_cast<std::uint32_t>(s.integer("deadline_miss_limit", c.deadline_miss_limit, Range{0, 100000}));
+  c.deadline_window_s = s.number("deadline_window_s", c.deadline_window_s, Range{0.01, 600});
+  if (s.has("geofence")) {
+    const Section g = s.section("geofence");
+    c.geofence_min_W_m = vec3(g.numbers<3>("min_m", Range{-1000, 1000}));
+    c.geofence_max_W_m = vec3(g.numbers<3>("max_m", Range{-1000, 1000}));
+    for (int i = 0; i < 3; ++i) {
+      if (c.geofence_max_W_m[i] <= c.geofence_min_W_m[i]) {
+        throw g.error("max_m", std::string("axis ") + "xyz"[i] + ": max must be greater than min");
+      }
+    }
+    c.geofence_hold_s = g.number("hold_s", c.geofence_hold_s, Range{0, 600});
+    g.finish();
+  }
+  // blind_descent is read by descent_config_from_section; mark it used here.
+  (void)s.has("blind_descent");
+  s.finish();
+  try {
+    flight::StateMachine check(c);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(s.file() + ": " + s.path() + ": " + e.what());
+  }
+  return c;
+}
+
+flight::LevelDescent::Config descent_config_from_section(const Section& flight_section, double mass_kg) {
+  flight::LevelDescent::Config c;
+  c.mass_kg = mass_kg;
+  c.descent_speed_mps = flight_section.number("blind_descent_speed_mps", c.descent_speed_mps, Range{0.05, 1});
+  if (flight_section.has("blind_descent")) {
+    const Section d = flight_section.section("blind_descent");
+    c.speed_gain_per_s = d.number("speed_gain_per_s", c.speed_gain_per_s, Range{0.1, 20});
+    c.min_thrust_ratio = d.number("min_thrust_ratio", c.min_thrust_ratio, Range{0.5, 0.99});
+    c.max_thrust_ratio = d.number("max_thrust_ratio", c.max_thrust_ratio, Range{1.01, 1.5});
+    d.finish();
+  }
+  return c;
+}
+
+CanConfig can_config_from_section(const Section& s) {
+  CanConfig c;
+  c.interface = s.text("interface", c.interface);
+  if (c.interface.empty() || c.interface.size() > 15) {
+    throw s.error("interface", "'" + c.interface + "' is not a network interface name (1-15 characters)");
+  }
+  c.node_id = node_id(s, "node_id", c.node_id);
+  c.fc_node_id = node_id(s, "fc_node_id", c.fc_node_id);
+  if (s.has("esc_node_ids")) {
+    const auto ids = s.number_list("esc_node_ids", 0, Range{1, 127});
+    if (ids.empty() || ids.size() > 8) throw s.error("esc_node_ids", "expected 1 to 8 node IDs");
+    c.esc_node_ids.clear();
+    for (double v : ids) {
+      if (static_cast<double>(static_cast<int>(v)) != v) throw s.error("esc_node_ids", "node IDs are integers");
+      c.esc_node_ids.push_back(static_cast<std::uint8_t>(v));
+    }
+  }
+  for (std::size_t i = 0; i < c.esc_node_ids.size(); ++i) {
+    const auto id = c.esc_node_ids[i];
+    if (id == c.node_id || id == c.fc_node_id) {
+      throw s.error("esc_node_ids", "node ID " + std::to_string(id) + " is also node_id or fc_node_id");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (c.esc_node_ids[j] == id) throw s.error("esc_node_ids", "node ID " + std::to_string(id) + " appears twice");
+    }
+  }
+  if (c.node_id == c.fc_node_id) throw s.error("fc_node_id", "must differ from node_id");
+  c.command_priority = static_cast<std::uint8_t>(s.integer("command_priority", c.command_priority, Range{0, 31}));
+  c.ahrs_timeout_ms = s.number("ahrs_timeout_ms", c.ahrs_timeout_ms, Range{5, 5000});
+  c.node_offline_ms = s.number("node_offline_ms", c.node_offline_ms, Range{100, 60000});
+  c.esc_status_timeout_ms = s.number("esc_status_timeout_ms", c.esc_status_timeout_ms, Range{50, 60000});
+  c.esc_max_error_increase =
+      static_cast<std::uint32_t>(s.integer("esc_max_error_increase", c.esc_max_error_increase, Range{0, 1e6}));
+  c.idle_command = s.number("idle_command", c.idle_command, Range{0, 0.3});
+  s.finish();
+  return c;
+}
+
+TelemetryConfig telemetry_config_from_section(const Section& s) {
+  TelemetryConfig c;
+  c.rate_hz = s.number("rate_hz", c.rate_hz, Range{0.1, 200});
+  c.stats_log_period_s = s.number("stats_log_period_s", c.stats_log_period_s, kPositive);
+  s.finish();
+  return c;
+}
+
+}  // namespace lfc::lfcd

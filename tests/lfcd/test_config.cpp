@@ -1,0 +1,102 @@
+// The daemon's own configuration sections: defaults, and the exact error of each bad value.
+#include "lfc/lfcd/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace lfc::lfcd {
+namespace {
+
+using config::ConfigError;
+using config::Section;
+
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+Section doc(const std::string& text) { return Section::load_string(text, "lfcd.yaml"); }
+
+TEST(LfcdConfig, FlightDefaultsAreTheFieldNumbers) {
+  const auto c = flight_config_from_section(doc("{}"));
+  EXPECT_DOUBLE_EQ(c.mocap_stale_ms, 100.0);
+  EXPECT_DOUBLE_EQ(c.mocap_lost_ms, 500.0);
+  EXPECT_DOUBLE_EQ(c.mocap_min_rate_hz, 80.0);
+  EXPECT_DOUBLE_EQ(c.mocap_max_rate_hz, 120.0);
+  EXPECT_EQ(c.esc_failure_action, flight::EscFailureAction::kLand);
+}
+
+TEST(LfcdConfig, FlightReadsEveryKey) {
+  const auto c = flight_config_from_section(doc(
+      "mocap_stale_ms: 80\nmocap_lost_ms: 400\nmocap_min_rate_hz: 90\nmocap_max_rate_hz: 110\n"
+      "takeoff_height_m: 1.0\ntakeoff_tolerance_m: 0.1\nland_speed_mps: 0.2\nlanded_height_m: 0.1\n"
+      "landed_speed_mps: 0.2\nlanded_time_s: 1\nblind_descent_speed_mps: 0.25\nblind_landing_margin_s: 3\n"
+      "esc_failure_action: stop\ndeadline_miss_limit: 3\ndeadline_window_s: 2\n"
+      "geofence: {min_m: [-2, -2, -0.2], max_m: [2, 2, 2], hold_s: 1}\n"));
+  EXPECT_DOUBLE_EQ(c.mocap_stale_ms, 80.0);
+  EXPECT_EQ(c.esc_failure_action, flight::EscFailureAction::kStop);
+  EXPECT_EQ(c.deadline_miss_limit, 3u);
+  EXPECT_DOUBLE_EQ(c.geofence_max_W_m.z(), 2.0);
+  EXPECT_DOUBLE_EQ(c.geofence_hold_s, 1.0);
+}
+
+TEST(LfcdConfig, FlightErrors) {
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("mocap_stale_ms: 0")); }),
+            "lfcd.yaml:1: mocap_stale_ms: 0 is out of range [1, 10000]");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("mocap_stale_ms: 200\nmocap_lost_ms: 150")); }),
+            "lfcd.yaml:2: mocap_lost_ms: must be greater than mocap_stale_ms (200)");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("esc_failure_action: hover")); }),
+            "lfcd.yaml:1: esc_failure_action: 'hover' is not one of: land, stop");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("geofence: {min_m: [0, 0, 0], max_m: [1, -1, 1]}")); }),
+            "lfcd.yaml:1: geofence.max_m: axis y: max must be greater than min");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("geofence: {min_m: [0, 0], max_m: [1, 1, 1]}")); }),
+            "lfcd.yaml:1: geofence.min_m: expected 3 numbers, got 2");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("takeof_height_m: 1")); }),
+            "lfcd.yaml:1: takeof_height_m: unknown key");
+  EXPECT_EQ(error_of([] { flight_config_from_section(doc("land_speed_mps: .nan")); }),
+            "lfcd.yaml:1: land_speed_mps: '.nan' is not a finite number");
+}
+
+TEST(LfcdConfig, DescentTakesTheVehicleMass) {
+  const auto c = descent_config_from_section(doc("blind_descent_speed_mps: 0.2\nblind_descent: {speed_gain_per_s: 3}"), 0.249);
+  EXPECT_DOUBLE_EQ(c.mass_kg, 0.249);
+  EXPECT_DOUBLE_EQ(c.descent_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(c.speed_gain_per_s, 3.0);
+  EXPECT_EQ(error_of([] { descent_config_from_section(doc("blind_descent: {min_thrust_ratio: 1.2}"), 1.0); }),
+            "lfcd.yaml:1: blind_descent.min_thrust_ratio: 1.2 is out of range [0.5, 0.99]");
+}
+
+TEST(LfcdConfig, CanDefaultsAndErrors) {
+  const auto c = can_config_from_section(doc("interface: can0\nesc_node_ids: [30, 31, 32, 33]"));
+  EXPECT_EQ(c.interface, "can0");
+  EXPECT_EQ(c.esc_node_ids.size(), 4u);
+  EXPECT_EQ(c.esc_node_ids[3], 33);
+  EXPECT_DOUBLE_EQ(c.esc_status_timeout_ms, 1200.0);
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("node_id: 128")); }),
+            "lfcd.yaml:1: node_id: 128 is out of range [1, 127]");
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("esc_node_ids: [20, 21, 20]")); }),
+            "lfcd.yaml:1: esc_node_ids: node ID 20 appears twice");
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("esc_node_ids: [10, 21]")); }),
+            "lfcd.yaml:1: esc_node_ids: node ID 10 is also node_id or fc_node_id");
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("esc_node_ids: []")); }),
+            "lfcd.yaml:1: esc_node_ids: expected 1 to 8 node IDs");
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("interface: a_very_long_interface_name")); }),
+            "lfcd.yaml:1: interface: 'a_very_long_interface_name' is not a network interface name (1-15 characters)");
+  EXPECT_EQ(error_of([] { can_config_from_section(doc("idle_command: 0.5")); }),
+            "lfcd.yaml:1: idle_command: 0.5 is out of range [0, 0.3]");
+}
+
+TEST(LfcdConfig, TelemetryErrors) {
+  EXPECT_DOUBLE_EQ(telemetry_config_from_section(doc("rate_hz: 50")).rate_hz, 50.0);
+  EXPECT_EQ(error_of([] { telemetry_config_from_section(doc("rate_hz: 0")); }),
+            "lfcd.yaml:1: rate_hz: 0 is out of range [0.1, 200]");
+}
+
+}  // namespace
+}  // namespace lfc::lfcd
