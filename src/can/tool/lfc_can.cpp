@@ -1,0 +1,514 @@
+// lfc-can: a DroneCAN tool for people working on the bus (see docs/dronecan.md).
+//
+//   lfc-can encode TYPE key=value... [--src N] [--prio P] [--tid T]   -> candump-style ID#DATA lines
+//   lfc-can decode [FILE]        candump -L or ID#DATA lines (stdin by default) -> JSON per transfer
+//   lfc-can dump IFACE [-n N]    the same, live from a SocketCAN interface
+//
+// Exit status: 0 fine; 1 malformed input (unparsable line, dropped malformed frame, payload
+// that does not decode, transfer left incomplete); 2 bad command line; 3 cannot open the input.
+// Frames of other protocols (11-bit, unknown data types, services) are noted on stderr only.
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lfc/can/dronecan/candump.hpp"
+#include "lfc/can/dronecan/messages.hpp"
+#include "lfc/can/dronecan/transfer.hpp"
+#include "lfc/can/socketcan.hpp"
+#include "lfc/common/clock.hpp"
+
+namespace dc = lfc::dronecan;
+
+namespace {
+
+constexpr int kExitMalformed = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitIo = 3;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* const kUsage =
+    "usage: lfc-can encode TYPE key=value... [--src N] [--prio P] [--tid T]\n"
+    "       lfc-can decode [FILE]      (candump -L or ID#DATA lines; stdin when FILE is absent or '-')\n"
+    "       lfc-can dump IFACE [-n COUNT]\n"
+    "types: uavcan.protocol.NodeStatus uavcan.equipment.esc.RawCommand uavcan.equipment.esc.Status\n"
+    "       uavcan.equipment.ahrs.Solution lfc.AttitudeSetpoint\n"
+    "arrays are comma-separated (cmd=0,1000,8191,-8192); missing fields are 0 (quaternion w: 1)\n";
+
+// ---------------------------------------------------------------------------------------------
+// key=value arguments of `encode`
+
+class Fields {
+ public:
+  Fields(const std::string& type, const std::vector<std::string>& args) : type_(type) {
+    for (const auto& a : args) {
+      const auto eq = a.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError("expected key=value, got '" + a + "'");
+      std::string key = a.substr(0, eq);
+      if (key == "timestamp.usec") key = "timestamp";
+      if (!kv_.emplace(key, a.substr(eq + 1)).second) throw UsageError("field '" + key + "' given twice");
+    }
+  }
+
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const auto it = take(key);
+    return it ? parse_int(key, *it, lo, hi) : 0;
+  }
+  std::uint64_t unsigned_int(const std::string& key, std::uint64_t hi) {
+    const auto it = take(key);
+    if (!it) return 0;
+    return static_cast<std::uint64_t>(parse_int(key, *it, 0, static_cast<std::int64_t>(std::min<std::uint64_t>(hi, INT64_MAX))));
+  }
+  bool boolean(const std::string& key) {
+    const auto it = take(key);
+    if (!it) return false;
+    if (*it == "true" || *it == "1") return true;
+    if (*it == "false" || *it == "0") return false;
+    throw UsageError(type_ + "." + key + ": '" + *it + "' is not a boolean (true, false, 1, 0)");
+  }
+  float real(const std::string& key, float dflt = 0.0F) {
+    const auto it = take(key);
+    return it ? parse_float(key, *it) : dflt;
+  }
+  std::vector<std::string> list(const std::string& key, std::size_t min_n, std::size_t max_n) {
+    const auto it = take(key);
+    std::vector<std::string> out;
+    if (!it) return out;
+    if (!it->empty()) {
+      std::stringstream ss(*it);
+      std::string item;
+      while (std::getline(ss, item, ',')) out.push_back(item);
+      if (it->back() == ',') out.emplace_back();
+    }
+    if (out.size() < min_n || out.size() > max_n) {
+      throw UsageError(type_ + "." + key + ": " + std::to_string(out.size()) + " values given, " +
+                       (min_n == max_n ? "exactly " + std::to_string(min_n) : "at most " + std::to_string(max_n)) +
+                       " expected");
+    }
+    return out;
+  }
+  std::vector<float> reals(const std::string& key, std::size_t min_n, std::size_t max_n) {
+    std::vector<float> out;
+    std::size_t i = 0;
+    for (const auto& s : list(key, min_n, max_n)) out.push_back(parse_float(key + "[" + std::to_string(i++) + "]", s));
+    return out;
+  }
+  std::vector<std::int64_t> integers(const std::string& key, std::size_t max_n, std::int64_t lo, std::int64_t hi) {
+    std::vector<std::int64_t> out;
+    std::size_t i = 0;
+    for (const auto& s : list(key, 0, max_n)) out.push_back(parse_int(key + "[" + std::to_string(i++) + "]", s, lo, hi));
+    return out;
+  }
+  void finish(const std::string& known) const {
+    if (!kv_.empty()) {
+      throw UsageError(type_ + " has no field '" + kv_.begin()->first + "' (fields: " + known + ")");
+    }
+  }
+
+ private:
+  std::optional<std::string> take(const std::string& key) {
+    const auto it = kv_.find(key);
+    if (it == kv_.end()) return std::nullopt;
+    std::string v = it->second;
+    kv_.erase(it);
+    return v;
+  }
+  std::int64_t parse_int(const std::string& key, const std::string& s, std::int64_t lo, std::int64_t hi) const {
+    std::int64_t v = 0;
+    const char* b = s.data();
+    const char* e = s.data() + s.size();
+    int base = 10;
+    const bool neg = !s.empty() && s[0] == '-';
+    if (s.size() > 2 + (neg ? 1U : 0U) && s[neg ? 1 : 0] == '0' && (s[neg ? 2 : 1] == 'x' || s[neg ? 2 : 1] == 'X')) {
+      base = 16;
+      b += neg ? 3 : 2;
+    }
+    const auto r = std::from_chars(b, e, v, base);
+    if (s.empty() || r.ec != std::errc() || r.ptr != e) {
+      throw UsageError(type_ + "." + key + ": '" + s + "' is not an integer");
+    }
+    if (neg && base == 16) v = -v;
+    if (v < lo || v > hi) {
+      throw UsageError(type_ + "." + key + " = " + s + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return v;
+  }
+  float parse_float(const std::string& key, const std::string& s) const {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size()) throw UsageError(type_ + "." + key + ": '" + s + "' is not a number");
+    return static_cast<float>(v);
+  }
+  std::string type_;
+  std::map<std::string, std::string> kv_;
+};
+
+template <std::size_t N>
+void fill(dc::Float16Array<N>& a, const std::vector<float>& v) {
+  a.count = static_cast<std::uint8_t>(v.size());
+  std::copy(v.begin(), v.end(), a.v.begin());
+}
+
+template <typename Msg>
+std::size_t frames_of(const Msg& m, std::uint8_t prio, std::uint8_t src, std::uint8_t tid, std::span<lfc::can::Frame> out) {
+  return dc::encode_frames(m, prio, src, tid, out);
+}
+
+std::size_t encode_type(const std::string& type, Fields& f, std::uint8_t prio, std::uint8_t src, std::uint8_t tid,
+                        std::span<lfc::can::Frame> out) {
+  if (type == dc::NodeStatus::kName) {
+    dc::NodeStatus m;
+    m.uptime_sec = static_cast<std::uint32_t>(f.unsigned_int("uptime_sec", 0xFFFFFFFFU));
+    m.health = static_cast<std::uint8_t>(f.unsigned_int("health", 3));
+    m.mode = static_cast<std::uint8_t>(f.unsigned_int("mode", 7));
+    m.sub_mode = static_cast<std::uint8_t>(f.unsigned_int("sub_mode", 7));
+    m.vendor_specific_status_code = static_cast<std::uint16_t>(f.unsigned_int("vendor_specific_status_code", 0xFFFF));
+    f.finish("uptime_sec health mode sub_mode vendor_specific_status_code");
+    return frames_of(m, prio, src, tid, out);
+  }
+  if (type == dc::RawCommand::kName) {
+    dc::RawCommand m;
+    const auto cmd = f.integers("cmd", dc::RawCommand::kCapacity, dc::RawCommand::kMin, dc::RawCommand::kMax);
+    m.cmd_count = static_cast<std::uint8_t>(cmd.size());
+    for (std::size_t i = 0; i < cmd.size(); ++i) m.cmd[i] = static_cast<std::int16_t>(cmd[i]);
+    f.finish("cmd");
+    return frames_of(m, prio, src, tid, out);
+  }
+  if (type == dc::EscStatus::kName) {
+    dc::EscStatus m;
+    m.error_count = static_cast<std::uint32_t>(f.unsigned_int("error_count", 0xFFFFFFFFU));
+    m.voltage = f.real("voltage");
+    m.current = f.real("current");
+    m.temperature = f.real("temperature");
+    m.rpm = static_cast<std::int32_t>(f.integer("rpm", -131072, 131071));
+    m.power_rating_pct = static_cast<std::uint8_t>(f.unsigned_int("power_rating_pct", 127));
+    m.esc_index = static_cast<std::uint8_t>(f.unsigned_int("esc_index", 31));
+    f.finish("error_count voltage current temperature rpm power_rating_pct esc_index");
+    return frames_of(m, prio, src, tid, out);
+  }
+  if (type == dc::AhrsSolution::kName) {
+    dc::AhrsSolution m;
+    m.timestamp_usec = f.unsigned_int("timestamp", (1ULL << 56) - 1);
+    const auto q = f.reals("orientation_xyzw", 4, 4);
+    if (!q.empty()) std::copy(q.begin(), q.end(), m.orientation_xyzw.begin());
+    fill(m.orientation_covariance, f.reals("orientation_covariance", 0, 9));
+    const auto w = f.reals("angular_velocity", 3, 3);
+    if (!w.empty()) std::copy(w.begin(), w.end(), m.angular_velocity.begin());
+    fill(m.angular_velocity_covariance, f.reals("angular_velocity_covariance", 0, 9));
+    const auto a = f.reals("linear_acceleration", 3, 3);
+    if (!a.empty()) std::copy(a.begin(), a.end(), m.linear_acceleration.begin());
+    fill(m.linear_acceleration_covariance, f.reals("linear_acceleration_covariance", 0, 9));
+    f.finish("timestamp orientation_xyzw orientation_covariance angular_velocity angular_velocity_covariance "
+             "linear_acceleration linear_acceleration_covariance");
+    return frames_of(m, prio, src, tid, out);
+  }
+  if (type == dc::AttitudeSetpoint::kName) {
+    dc::AttitudeSetpoint m;
+    m.armed = f.boolean("armed");
+    m.yaw_mode = static_cast<std::uint8_t>(f.unsigned_int("yaw_mode", 1));
+    m.roll = f.real("roll");
+    m.pitch = f.real("pitch");
+    m.yaw = f.real("yaw");
+    m.thrust = f.real("thrust");
+    f.finish("armed yaw_mode roll pitch yaw thrust");
+    return frames_of(m, prio, src, tid, out);
+  }
+  throw UsageError("unknown type '" + type + "'");
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON output
+
+std::string json_float(float v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+template <typename Range>
+std::string json_floats(const Range& r, std::size_t n) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i != 0 ? "," : "") + json_float(r[i]);
+  return s + "]";
+}
+
+/// Returns the JSON fields of a decoded payload (",\"key\":value..."), or false.
+bool fields_json(const dc::RxTransfer& t, std::string& out) {
+  switch (t.type->dtid) {
+    case dc::NodeStatus::kDtid: {
+      dc::NodeStatus m;
+      if (!dc::decode(t.payload, m)) return false;
+      out = ",\"uptime_sec\":" + std::to_string(m.uptime_sec) + ",\"health\":" + std::to_string(m.health) +
+            ",\"mode\":" + std::to_string(m.mode) + ",\"sub_mode\":" + std::to_string(m.sub_mode) +
+            ",\"vendor_specific_status_code\":" + std::to_string(m.vendor_specific_status_code);
+      return true;
+    }
+    case dc::RawCommand::kDtid: {
+      dc::RawCommand m;
+      if (!dc::decode(t.payload, m)) return false;
+      out = ",\"cmd\":[";
+      for (std::size_t i = 0; i < m.cmd_count; ++i) out += (i != 0 ? "," : "") + std::to_string(m.cmd[i]);
+      out += "]";
+      return true;
+    }
+    case dc::EscStatus::kDtid: {
+      dc::EscStatus m;
+      if (!dc::decode(t.payload, m)) return false;
+      out = ",\"error_count\":" + std::to_string(m.error_count) + ",\"voltage\":" + json_float(m.voltage) +
+            ",\"current\":" + json_float(m.current) + ",\"temperature\":" + json_float(m.temperature) +
+            ",\"rpm\":" + std::to_string(m.rpm) + ",\"power_rating_pct\":" + std::to_string(m.power_rating_pct) +
+            ",\"esc_index\":" + std::to_string(m.esc_index);
+      return true;
+    }
+    case dc::AhrsSolution::kDtid: {
+      dc::AhrsSolution m;
+      if (!dc::decode(t.payload, m)) return false;
+      out = ",\"timestamp\":{\"usec\":" + std::to_string(m.timestamp_usec) + "}" +
+            ",\"orientation_xyzw\":" + json_floats(m.orientation_xyzw, 4) +
+            ",\"orientation_covariance\":" + json_floats(m.orientation_covariance.v, m.orientation_covariance.count) +
+            ",\"angular_velocity\":" + json_floats(m.angular_velocity, 3) +
+            ",\"angular_velocity_covariance\":" +
+            json_floats(m.angular_velocity_covariance.v, m.angular_velocity_covariance.count) +
+            ",\"linear_acceleration\":" + json_floats(m.linear_acceleration, 3) +
+            ",\"linear_acceleration_covariance\":" +
+            json_floats(m.linear_acceleration_covariance.v, m.linear_acceleration_covariance.count);
+      return true;
+    }
+    case dc::AttitudeSetpoint::kDtid: {
+      dc::AttitudeSetpoint m;
+      if (!dc::decode(t.payload, m)) return false;
+      out = std::string(",\"armed\":") + (m.armed ? "true" : "false") + ",\"yaw_mode\":" + std::to_string(m.yaw_mode) +
+            ",\"roll\":" + json_float(m.roll) + ",\"pitch\":" + json_float(m.pitch) + ",\"yaw\":" + json_float(m.yaw) +
+            ",\"thrust\":" + json_float(m.thrust);
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+/// Feeds frames to a Reassembler, prints completed transfers, reports problems.
+class Decoder {
+ public:
+  Decoder() : rx_(dc::kKnownTypes) {}
+
+  void frame(const lfc::can::Frame& f, std::int64_t now_ns, const std::string& where) {
+    const dc::RxStatus s = rx_.accept(f, now_ns);
+    if (s == dc::RxStatus::consumed) return;
+    if (s == dc::RxStatus::complete) {
+      const dc::RxTransfer& t = rx_.transfer();
+      std::string fields;
+      if (!fields_json(t, fields)) {
+        std::fprintf(stderr, "lfc-can: %s: %s transfer from node %u (%zu bytes) does not decode\n", where.c_str(),
+                     t.type->name, t.src, t.payload.size());
+        malformed_ = true;
+        return;
+      }
+      std::printf("{\"type\":\"%s\",\"src\":%u,\"prio\":%u,\"tid\":%u%s}\n", t.type->name, t.src, t.priority,
+                  t.transfer_id, fields.c_str());
+      std::fflush(stdout);
+      ++transfers_;
+      return;
+    }
+    char id[32];
+    dc::format_frame(f, id);
+    const bool foreign = s == dc::RxStatus::not_extended || s == dc::RxStatus::unknown_type || s == dc::RxStatus::service_frame;
+    std::fprintf(stderr, "lfc-can: %s: %s frame %s dropped: %s\n", where.c_str(), foreign ? "note:" : "malformed", id,
+                 dc::to_string(s));
+    if (!foreign) malformed_ = true;
+  }
+  void finish(const std::string& where) {
+    if (rx_.active_slots() != 0) {
+      std::fprintf(stderr, "lfc-can: %s: %zu multi-frame transfer(s) left incomplete at the end of the input\n",
+                   where.c_str(), rx_.active_slots());
+      malformed_ = true;
+    }
+  }
+  [[nodiscard]] bool malformed() const { return malformed_; }
+  [[nodiscard]] std::size_t transfers() const { return transfers_; }
+  void set_malformed() { malformed_ = true; }
+
+ private:
+  dc::Reassembler rx_;
+  bool malformed_ = false;
+  std::size_t transfers_ = 0;
+};
+
+int cmd_encode(const std::vector<std::string>& args) {
+  if (args.empty()) throw UsageError("encode needs a TYPE");
+  const std::string type = args[0];
+  std::vector<std::string> kv;
+  long src = 127, prio = -1, tid = 0;
+  auto number = [](const std::string& opt, const std::string& v, long lo, long hi) {
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 0);
+    if (v.empty() || *end != '\0' || n < lo || n > hi) {
+      throw UsageError(opt + " '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return n;
+  };
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--src" || a == "--prio" || a == "--tid") {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      const std::string& v = args[++i];
+      if (a == "--src") src = number(a, v, 1, 127);
+      if (a == "--prio") prio = number(a, v, 0, 31);
+      if (a == "--tid") tid = number(a, v, 0, 31);
+    } else if (a.rfind("--", 0) == 0) {
+      throw UsageError("unknown option '" + a + "'");
+    } else {
+      kv.push_back(a);
+    }
+  }
+  if (prio < 0) prio = (type == dc::NodeStatus::kName || type == dc::EscStatus::kName) ? dc::kPriorityLow : dc::kPriorityHighest;
+  Fields f(type, kv);
+  std::array<lfc::can::Frame, dc::kMaxTransferFrames> frames{};
+  const std::size_t n = encode_type(type, f, static_cast<std::uint8_t>(prio), static_cast<std::uint8_t>(src),
+                                    static_cast<std::uint8_t>(tid), frames);
+  if (n == 0) throw UsageError("cannot encode " + type + " with these values");
+  for (std::size_t i = 0; i < n; ++i) {
+    char line[32];
+    dc::format_frame(frames[i], line);
+    std::printf("%s\n", line);
+  }
+  return 0;
+}
+
+int cmd_decode(const std::vector<std::string>& args) {
+  if (args.size() > 1) throw UsageError("decode takes at most one FILE");
+  std::string name = args.empty() ? "-" : args[0];
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (name != "-") {
+    file.open(name, std::ios::binary);
+    if (!file) {
+      std::fprintf(stderr, "lfc-can: cannot open %s: %s\n", name.c_str(), std::strerror(errno));
+      return kExitIo;
+    }
+    in = &file;
+  } else {
+    name = "<stdin>";
+  }
+  Decoder d;
+  std::string line;
+  std::size_t line_no = 0;
+  std::int64_t last_ns = 0;
+  while (std::getline(*in, line)) {
+    ++line_no;
+    const std::string where = name + ":" + std::to_string(line_no);
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;  // blank or comment line
+    lfc::can::Frame f;
+    if (const char* why = dc::parse_frame_line(line, f); why != nullptr) {
+      std::fprintf(stderr, "lfc-can: %s: cannot read the line: %s\n", where.c_str(), why);
+      d.set_malformed();
+      continue;
+    }
+    // Transfer-ID timeouts follow the capture's own clock when it has one.
+    const std::int64_t now = f.stamp_ns != 0 ? f.stamp_ns : last_ns;
+    last_ns = now;
+    d.frame(f, now, where);
+  }
+  d.finish(name);
+  return d.malformed() ? kExitMalformed : 0;
+}
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+int cmd_dump(const std::vector<std::string>& args) {
+  if (args.empty()) throw UsageError("dump needs an IFACE");
+  long count = -1;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if ((args[i] == "-n" || args[i] == "--count") && i + 1 < args.size()) {
+      char* end = nullptr;
+      count = std::strtol(args[i + 1].c_str(), &end, 10);
+      if (*end != '\0' || count < 1) throw UsageError("-n '" + args[i + 1] + "' is not a positive integer");
+      ++i;
+    } else {
+      throw UsageError("unknown dump argument '" + args[i] + "'");
+    }
+  }
+  std::unique_ptr<lfc::can::Socket> sock;
+  try {
+    sock = std::make_unique<lfc::can::Socket>(args[0]);
+  } catch (const lfc::can::CanError& e) {
+    std::fprintf(stderr, "lfc-can: %s\n", e.what());
+    return kExitIo;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  Decoder d;
+  const std::string where = args[0];
+  lfc::can::BusState bus = sock->bus_state();
+  while (g_stop == 0 && (count < 0 || d.transfers() < static_cast<std::size_t>(count))) {
+    lfc::can::Frame f;
+    const lfc::can::IoStatus s = sock->receive(f, 200);
+    if (s == lfc::can::IoStatus::ok) {
+      d.frame(f, lfc::mono_now_ns(), where);
+    } else if (s == lfc::can::IoStatus::bus_event) {
+      if (sock->bus_state() != bus) {
+        bus = sock->bus_state();
+        std::fprintf(stderr, "lfc-can: %s: bus state %s\n", where.c_str(), lfc::can::to_string(bus));
+      }
+    } else if (s == lfc::can::IoStatus::link_down || s == lfc::can::IoStatus::timeout) {
+      const lfc::can::LinkEvent e = sock->check_link();
+      if (e != lfc::can::LinkEvent::none) {
+        std::fprintf(stderr, "lfc-can: %s: interface %s\n", where.c_str(), lfc::can::to_string(e));
+      }
+      if (sock->link_state() != lfc::can::LinkState::up) {
+        struct timespec ts{0, 200'000'000};
+        nanosleep(&ts, nullptr);
+      }
+    } else if (s == lfc::can::IoStatus::error) {
+      std::fprintf(stderr, "lfc-can: %s: receive failed: %s\n", where.c_str(), std::strerror(sock->last_errno()));
+      return kExitIo;
+    }
+  }
+  return d.malformed() ? kExitMalformed : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? kExitUsage : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "encode") return cmd_encode(args);
+    if (cmd == "decode") return cmd_decode(args);
+    if (cmd == "dump") return cmd_dump(args);
+    throw UsageError("unknown command '" + cmd + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lfc-can: %s: %s\n%s", cmd.c_str(), e.what(), kUsage);
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lfc-can: %s: %s\n", cmd.c_str(), e.what());
+    return kExitIo;
+  }
+}
