@@ -1,0 +1,46 @@
+# Default gains: position loop (u_p), attitude loop (u_a) and the LFC reference generator.
+# Vehicle-independent units (accelerations, angular accelerations), so the same file serves the
+# AR.Drone 2.0 and the 249 g vehicle. How they were tuned: docs/guidance.md.
+position:
+  pid:
+    kp: [4.0, 4.0, 5.0]        # 1/s^2   (m/s^2 per m)
+    ki: [0.6, 0.6, 1.0]        # 1/s^3
+    kd: [3.2, 3.2, 3.5]        # 1/s
+    p_limit: [6.0, 6.0, 6.0]   # m/s^2
+    i_limit: [1.0, 1.0, 2.0]   # m/s^2
+    d_limit: [6.0, 6.0, 6.0]   # m/s^2
+    out_limit: [8.0, 8.0, 6.0] # m/s^2
+  max_tilt_deg: 35
+  min_thrust_ratio: 0.05
+  max_thrust_ratio: 0.95
+  min_vertical_accel_mps2: -4.0
+attitude:
+  attitude:
+    kp: [8.0, 8.0, 4.0]        # 1/s     (rad/s per rad)
+    ki: [0.0, 0.0, 0.0]
+    kd: [0.0, 0.0, 0.0]
+    out_limit: [6.0, 6.0, 3.0] # rad/s
+  rate:
+    kp: [25.0, 25.0, 10.0]     # 1/s     (rad/s^2 per rad/s)
+    ki: [5.0, 5.0, 2.0]
+    kd: [0.3, 0.3, 0.0]
+    i_limit: [20.0, 20.0, 10.0]
+    out_limit: [200.0, 200.0, 50.0]  # rad/s^2
+  max_rate_radps: [6.0, 6.0, 3.0]
+  rate_d_cutoff_hz: 40
+lfc:
+  k_s: [1.0, 1.0, 1.0]
+  k_cl: [1.0, 1.0, 1.0]
+  k_ob: [4.0, 4.0, 4.0]
+  k_p: [0.2, 0.2, 0.2]
+  k_d: [0.1, 0.1, 0.1]
+  field_amplitude_mps: [2.0, 2.0, 0.0]
+  zone_sigmas: 2.5
+  cutoff_sigmas: 4.0
+  lateral_gain: 1.0
+  lateral_ramp_m: 0.2
+  tie_break_m: 0.05
+  core_m: 0.05
+  min_relative_speed_mps: 0.02
+  max_ref_speed_mps: 3.0
+  max_obstacles: 1024

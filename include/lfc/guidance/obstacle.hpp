@@ -1,0 +1,64 @@
+#pragma once
+// lfc::guidance::Obstacle: an obstacle's shape, detection zone and motion.
+//
+// Shape: a vertical cylinder (radius_m, height_m centred on position z; no height means an
+// unbounded vertical column, the usual virtual obstacle of a mocap lab) or a sphere (radius_m).
+// Detection zone: zone_radius_m > radius_m, measured from the centre like the paper's 750 mm.
+// Motion: static, constant velocity (velocity_mps), or waypoints ({points, speed_mps}).
+//
+// YAML (a scenario's obstacles[] entry):
+//   {position_m: [x, y, z], velocity_mps: [vx, vy, vz], radius_m: r, zone_radius_m: z,
+//    shape: cylinder|sphere, height_m: h}
+//   or {waypoints: {points: [{position_m: [..]}, ...], speed_mps: v}, radius_m: .., ...}
+//
+// ObstacleState is what the LFC generator consumes each step (from this motion model offline,
+// or from mocap in the daemon): a small value type. Obstacle::sample() is RT-safe; construction
+// allocates and throws ConfigError.
+
+#include "lfc/common/config.hpp"
+#include "lfc/guidance/trajectory.hpp"
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <optional>
+
+namespace lfc::guidance {
+
+enum class Shape : unsigned char { cylinder, sphere };
+
+struct ObstacleState {
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();  ///< centre
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+  double zone_radius_m = 0.0;
+  /// Half the cylinder height; infinity for an unbounded column. Unused for spheres.
+  double half_height_m = std::numeric_limits<double>::infinity();
+  Shape shape = Shape::cylinder;
+
+  /// Distance from p to the obstacle's surface (negative inside). RT-safe.
+  [[nodiscard]] double clearance_m(const Eigen::Vector3d& p_W_m) const noexcept;
+  /// True when p is inside the detection zone (the shape grown by zone_radius_m - radius_m). RT-safe.
+  [[nodiscard]] bool zone_contains(const Eigen::Vector3d& p_W_m) const noexcept;
+  /// True when every field is finite (half_height_m may be +inf) and the radii are consistent.
+  [[nodiscard]] bool valid() const noexcept;
+};
+
+class Obstacle {
+ public:
+  /// Reads a scenario obstacle mapping; throws ConfigError (file, key, reason).
+  static Obstacle from_section(const config::Section& s);
+  /// Static or constant-velocity obstacle.
+  Obstacle(const ObstacleState& initial);
+  /// Along a waypoint path (initial.pos_W_m and vel_W_mps are ignored).
+  Obstacle(const ObstacleState& shape, WaypointPath path);
+
+  /// State at time t_s. RT-safe.
+  [[nodiscard]] ObstacleState sample(double t_s) const noexcept;
+
+ private:
+  ObstacleState initial_;
+  std::optional<WaypointPath> path_;
+};
+
+}  // namespace lfc::guidance

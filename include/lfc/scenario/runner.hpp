@@ -1,0 +1,79 @@
+#pragma once
+// lfc::scenario::Runner: runs a Scenario in simulated time through the same code the daemon
+// runs (LfcGenerator -> PositionController -> AttitudeController -> Mixer) on the Quadrotor
+// plant, and measures it.
+//
+// Rates: plant RK4 and attitude loop at 500 Hz, LFC generator and position loop at 100 Hz (the
+// mocap rate), trajectory rows at 20 Hz. Deterministic: the same scenario gives the same bytes.
+//
+// Metrics (Summary): min_clearance_m (over every plant step and obstacle, vehicle centre to
+// obstacle surface), collision (min_clearance_m < body_radius_m), max_deviation_m and
+// final_error_m (|p - ideal reference|), rms_tracking_error_m (over t >= warmup_s while no
+// detection zone contains the ideal reference), zone_exit_time_s (last time a zone contained the
+// ideal reference; -1 if never), recovery_time_s (from zone_exit_time_s to the last time the
+// error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end).
+//
+// Not real-time code: allocates at set-up and writes the CSV through an ostream. The loop
+// itself does no allocation.
+
+#include "lfc/scenario/scenario.hpp"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace lfc::scenario {
+
+struct ObstacleSummary {
+  double min_clearance_m = 0.0;
+  double time_of_min_s = 0.0;
+  Eigen::Vector3d pos_at_min_W_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+  double zone_radius_m = 0.0;
+};
+
+struct Summary {
+  std::string name;
+  double duration_s = 0.0;
+  double body_radius_m = 0.0;
+  double min_clearance_m = 0.0;
+  bool collision = false;
+  double max_deviation_m = 0.0;
+  double rms_tracking_error_m = 0.0;
+  double final_error_m = 0.0;
+  double zone_exit_time_s = -1.0;
+  double recovery_time_s = -1.0;
+  bool recovered = true;
+  double max_tilt_deg = 0.0;
+  double motor_saturation_fraction = 0.0;
+  std::size_t rejected_steps = 0;  ///< steps whose inputs were rejected (NaN/inf)
+  bool finite = true;              ///< no NaN/inf reached a state or a motor command
+  double realtime_factor = 0.0;
+  std::vector<ObstacleSummary> obstacles;
+};
+
+class Runner {
+ public:
+  static constexpr double kPhysicsRate_hz = 500.0;
+  static constexpr int kControlDivider = 5;  // 100 Hz
+  static constexpr int kLogDivider = 25;     // 20 Hz
+  static constexpr double kWarmup_s = 5.0;
+  static constexpr double kBackWithin_m = 0.05;
+
+  explicit Runner(const Scenario& scenario);
+
+  /// Runs the whole scenario. When csv is not null, writes the header and one row per log step
+  /// (time, ideal reference, LFC reference, state, V_ob, obstacle positions, motor commands).
+  Summary run(std::ostream* csv);
+
+ private:
+  const Scenario& sc_;
+};
+
+/// summary.json text. With include_timing false the realtime_factor key is left out, so the
+/// text is byte-identical between runs.
+std::string to_json(const Summary& s, bool include_timing = true);
+/// obstacles.csv: one row per obstacle at its closest approach (for the plots).
+std::string obstacles_csv(const Summary& s);
+
+}  // namespace lfc::scenario

@@ -1,0 +1,65 @@
+#pragma once
+// lfc::scenario: the gain set and the scenario file of the offline runner (lfc-scenario).
+//
+// GainSet is the one YAML file of controller and generator gains (config/gains/<name>.yaml):
+//   position: {...}  (control/position_controller.hpp)
+//   attitude: {...}  (control/attitude_controller.hpp)
+//   lfc:      {...}  (guidance/lfc_generator.hpp)
+// The daemon loads the same file, so offline and flight run the same numbers.
+//
+// Scenario schema (users script these keys; unknown keys and out-of-range values are errors
+// "file:line: key: reason" and the run does not start):
+//   name: text                       duration_s: (0, 3600]
+//   vehicle: a name in config/vehicles or a path
+//   gains: a name in config/gains or a path (optional, default "default")
+//   reference: a trajectory (guidance/trajectory.hpp)
+//   initial: {position_m: [x, y, z]}  (optional; default the reference at t = 0)
+//   obstacles: [ an obstacle (guidance/obstacle.hpp), ... ]  (optional)
+//   disturbance: {force_W_N, torque_B_Nm, gust: {...}}       (optional; model/quadrotor.hpp)
+// Relative paths are tried from the working directory, then from the scenario's folder.
+// Loading is start-up code: allocates, throws ConfigError.
+
+#include "lfc/common/config.hpp"
+#include "lfc/control/attitude_controller.hpp"
+#include "lfc/control/position_controller.hpp"
+#include "lfc/guidance/lfc_generator.hpp"
+#include "lfc/guidance/obstacle.hpp"
+#include "lfc/guidance/trajectory.hpp"
+#include "lfc/model/quadrotor.hpp"
+#include "lfc/model/vehicle.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace lfc::scenario {
+
+struct GainSet {
+  control::PositionConfig position;
+  control::AttitudeConfig attitude;
+  guidance::LfcConfig lfc;
+
+  static GainSet from_section(const config::Section& s);
+  /// A name in config/gains ("default") or a path; `referring_file` and `key` name the place
+  /// that asked for it in errors.
+  static GainSet load(const std::string& name_or_path, const std::string& referring_file = "gains",
+                      const std::string& key = "gains");
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;
+  double duration_s = 0.0;
+  model::VehicleParams vehicle;
+  GainSet gains;
+  guidance::Trajectory reference = guidance::Trajectory::hover(Eigen::Vector3d::Zero());
+  Eigen::Vector3d initial_pos_W_m = Eigen::Vector3d::Zero();
+  std::vector<guidance::Obstacle> obstacles;
+  model::DisturbanceModel disturbance;
+
+  static Scenario load(const std::string& path);
+  static Scenario from_section(const config::Section& s);
+};
+
+}  // namespace lfc::scenario

@@ -1,0 +1,137 @@
+// lfc-scenario --scenario FILE.yaml --out DIR [--no-plots]
+// Runs one scenario offline (simulated time) and writes DIR/summary.json, DIR/trajectory.csv,
+// DIR/obstacles.csv and, when gnuplot is installed and --no-plots is not given, the PNG plots
+// of scripts/plot-scenario. Exit codes: 0 ran (even with a collision: read summary.json),
+// 2 bad command line or scenario, 3 output could not be written.
+
+#include "lfc/scenario/runner.hpp"
+#include "lfc/scenario/scenario.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lfc-scenario --scenario FILE.yaml --out DIR [--no-plots]\n"
+    "  Runs a scenario offline and writes DIR/summary.json, DIR/trajectory.csv, DIR/obstacles.csv\n"
+    "  and, when gnuplot is installed, the PNG plots (scripts/plot-scenario).\n";
+
+int usage_error(const std::string& what) {
+  std::cerr << "lfc-scenario: " << what << "\n" << kUsage;
+  return 2;
+}
+
+bool on_path(const std::string& exe) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string p(path);
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = p.find(':', start);
+    const std::string dir = p.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!dir.empty() && ::access((dir + "/" + exe).c_str(), X_OK) == 0) return true;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return false;
+}
+
+int run_plots(const std::string& dir) {
+  const std::string script = std::string(LFC_SOURCE_DIR) + "/scripts/plot-scenario";
+  if (::access(script.c_str(), X_OK) != 0 || !on_path("gnuplot")) return -1;
+  std::vector<std::string> args{script, dir};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, script.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_path;
+  std::string out_dir;
+  bool plots = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--no-plots") {
+      plots = false;
+    } else if (a == "--scenario" || a == "--out") {
+      if (i + 1 >= argc) return usage_error("option " + a + " needs a value");
+      (a == "--scenario" ? scenario_path : out_dir) = argv[++i];
+    } else {
+      return usage_error("unknown argument '" + a + "'");
+    }
+  }
+  if (scenario_path.empty()) return usage_error("missing --scenario FILE.yaml");
+  if (out_dir.empty()) return usage_error("missing --out DIR");
+
+  lfc::scenario::Scenario sc;
+  try {
+    sc = lfc::scenario::Scenario::load(scenario_path);
+  } catch (const std::exception& e) {
+    std::cerr << "lfc-scenario: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "lfc-scenario: cannot create " << out_dir << ": " << ec.message() << "\n";
+    return 3;
+  }
+  const std::string traj_path = out_dir + "/trajectory.csv";
+  std::ofstream traj(traj_path, std::ios::binary | std::ios::trunc);
+  if (!traj) {
+    std::cerr << "lfc-scenario: cannot write " << traj_path << "\n";
+    return 3;
+  }
+  lfc::scenario::Runner runner(sc);
+  const lfc::scenario::Summary s = runner.run(&traj);
+  traj.close();
+  for (const auto& [name, text] : {std::pair{std::string("summary.json"), lfc::scenario::to_json(s)},
+                                  std::pair{std::string("obstacles.csv"), lfc::scenario::obstacles_csv(s)}}) {
+    std::ofstream f(out_dir + "/" + name, std::ios::binary | std::ios::trunc);
+    f << text;
+    if (!f) {
+      std::cerr << "lfc-scenario: cannot write " << out_dir << "/" << name << "\n";
+      return 3;
+    }
+  }
+  if (!traj.good() && !traj.eof()) {
+    std::cerr << "lfc-scenario: writing " << traj_path << " failed\n";
+    return 3;
+  }
+  std::printf("%s: min_clearance %.3f m (body radius %.3f), collision %s, max deviation %.3f m, rms %.4f m, "
+              "recovery %.1f s, %.0fx real time\n",
+              s.name.c_str(), s.min_clearance_m, s.body_radius_m, s.collision ? "true" : "false", s.max_deviation_m,
+              s.rms_tracking_error_m, s.recovery_time_s, s.realtime_factor);
+  if (plots) {
+    const int rc = run_plots(out_dir);
+    if (rc > 0) std::cerr << "lfc-scenario: warning: plot-scenario failed (exit " << rc << ")\n";
+  }
+  return 0;
+}

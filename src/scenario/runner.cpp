@@ -1,0 +1,217 @@
+#include "lfc/scenario/runner.hpp"
+
+#include "lfc/model/mixer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <ostream>
+
+namespace lfc::scenario {
+namespace {
+
+void put(std::string& line, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ",%.6f", v);
+  line += buf;
+}
+
+void put3(std::string& line, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) put(line, v[i]);
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+}  // namespace
+
+Runner::Runner(const Scenario& scenario) : sc_(scenario) {}
+
+Summary Runner::run(std::ostream* csv) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double dt = 1.0 / kPhysicsRate_hz;
+  const double dt_ctrl = dt * kControlDivider;
+
+  model::Quadrotor plant(sc_.vehicle);
+  plant.reset_hover(sc_.initial_pos_W_m);
+  model::Mixer mixer(sc_.vehicle);
+  control::PositionController position(sc_.gains.position, sc_.vehicle);
+  control::AttitudeController attitude(sc_.gains.attitude, sc_.vehicle);
+  guidance::LfcGenerator lfc(sc_.gains.lfc);
+  lfc.reset(sc_.initial_pos_W_m);
+
+  const std::size_t n_obs = sc_.obstacles.size();
+  std::vector<guidance::ObstacleState> obs(n_obs);
+  Summary sum;
+  sum.name = sc_.name;
+  sum.duration_s = sc_.duration_s;
+  sum.body_radius_m = sc_.vehicle.body_radius_m;
+  sum.min_clearance_m = std::numeric_limits<double>::infinity();
+  sum.obstacles.resize(n_obs);
+  for (std::size_t m = 0; m < n_obs; ++m) {
+    const auto o = sc_.obstacles[m].sample(0.0);
+    sum.obstacles[m].min_clearance_m = std::numeric_limits<double>::infinity();
+    sum.obstacles[m].radius_m = o.radius_m;
+    sum.obstacles[m].zone_radius_m = o.zone_radius_m;
+  }
+
+  if (csv != nullptr) {
+    std::string h = "t_s,ideal_x_m,ideal_y_m,ideal_z_m,ref_x_m,ref_y_m,ref_z_m,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,"
+                    "roll_rad,pitch_rad,yaw_rad,vob_x_mps,vob_y_mps,vob_z_mps";
+    for (std::size_t m = 0; m < n_obs; ++m) {
+      const std::string k = "obs" + std::to_string(m);
+      h += "," + k + "_x_m," + k + "_y_m," + k + "_z_m";
+    }
+    h += ",motor0,motor1,motor2,motor3\n";
+    *csv << h;
+  }
+
+  const long steps = std::lround(sc_.duration_s * kPhysicsRate_hz);
+  double sq_err = 0.0;
+  long rms_count = 0;
+  long sat_count = 0;
+  double last_big_error_s = -1.0;
+  model::MixerOutput mix;
+  guidance::TrajectorySample leader = sc_.reference.sample(0.0);
+  std::string line;
+  line.reserve(512);
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const model::QuadState& x = plant.state();
+    leader = sc_.reference.sample(t);
+    for (std::size_t m = 0; m < n_obs; ++m) obs[m] = sc_.obstacles[m].sample(t);
+
+    if (k % kControlDivider == 0) {
+      const guidance::VehicleSample vs{x.pos_W_m, x.vel_W_mps};
+      if (lfc.step(leader, vs, obs, dt_ctrl) != Status::ok) ++sum.rejected_steps;
+      const guidance::LfcOutput& r = lfc.output();
+      const control::PositionSetpoint sp{r.pos_W_m, r.vel_W_mps, r.acc_W_mps2, 0.0};
+      if (position.update(sp, x.pos_W_m, x.vel_W_mps, dt_ctrl) != Status::ok) ++sum.rejected_steps;
+    }
+
+    // Metrics at every plant step.
+    const double err = (x.pos_W_m - leader.pos_W_m).norm();
+    bool in_zone = false;
+    for (std::size_t m = 0; m < n_obs; ++m) {
+      const double c = obs[m].clearance_m(x.pos_W_m);
+      if (c < sum.obstacles[m].min_clearance_m) {
+        sum.obstacles[m].min_clearance_m = c;
+        sum.obstacles[m].time_of_min_s = t;
+        sum.obstacles[m].pos_at_min_W_m = obs[m].pos_W_m;
+      }
+      sum.min_clearance_m = std::min(sum.min_clearance_m, c);
+      in_zone = in_zone || obs[m].zone_contains(leader.pos_W_m);
+    }
+    if (in_zone) sum.zone_exit_time_s = t;
+    if (err > kBackWithin_m) last_big_error_s = t;
+    sum.max_deviation_m = std::max(sum.max_deviation_m, err);
+    if (!in_zone && t >= kWarmup_s) {
+      sq_err += err * err;
+      ++rms_count;
+    }
+    const Eigen::Vector3d z_B = x.q_WB * Eigen::Vector3d::UnitZ();
+    sum.max_tilt_deg = std::max(sum.max_tilt_deg, std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / std::numbers::pi);
+    sum.finite = sum.finite && finite(x.pos_W_m) && finite(x.vel_W_mps) && finite(x.q_WB.coeffs());
+
+    if (csv != nullptr && k % kLogDivider == 0) {
+      const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
+      const double roll = std::atan2(R(2, 1), R(2, 2));
+      const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+      const double yaw = std::atan2(R(1, 0), R(0, 0));
+      line.clear();
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.3f", t);
+      line += buf;
+      put3(line, leader.pos_W_m);
+      put3(line, lfc.output().pos_W_m);
+      put3(line, x.pos_W_m);
+      put3(line, x.vel_W_mps);
+      put(line, roll);
+      put(line, pitch);
+      put(line, yaw);
+      put3(line, lfc.state().v_ob_W_mps);
+      for (std::size_t m = 0; m < n_obs; ++m) put3(line, obs[m].pos_W_m);
+      for (double c : mix.command) put(line, c);
+      line += '\n';
+      *csv << line;
+    }
+    if (k == steps) break;
+
+    const control::PositionOutput& po = position.output();
+    if (attitude.update(x.q_WB, x.omega_B_radps, po.q_WB_desired, dt) != Status::ok) ++sum.rejected_steps;
+    if (mixer.mix(po.thrust_N, attitude.torque_B_Nm(), mix) != Status::ok) ++sum.rejected_steps;
+    if (mix.saturated) ++sat_count;
+    for (double c : mix.command) sum.finite = sum.finite && finite(c);
+    plant.set_disturbance(sc_.disturbance.at(t));
+    if (plant.step(mix.command, dt) != Status::ok) ++sum.rejected_steps;
+  }
+
+  sum.final_error_m = (plant.state().pos_W_m - leader.pos_W_m).norm();
+  sum.rms_tracking_error_m = rms_count > 0 ? std::sqrt(sq_err / static_cast<double>(rms_count)) : 0.0;
+  sum.collision = sum.min_clearance_m < sc_.vehicle.body_radius_m;
+  sum.recovered = sum.final_error_m <= kBackWithin_m;
+  if (sum.zone_exit_time_s >= 0.0) sum.recovery_time_s = std::max(0.0, last_big_error_s - sum.zone_exit_time_s);
+  sum.motor_saturation_fraction = static_cast<double>(sat_count) / static_cast<double>(std::max(steps, 1L));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  sum.realtime_factor = wall_s > 0.0 ? sc_.duration_s / wall_s : 0.0;
+  return sum;
+}
+
+std::string to_json(const Summary& s, bool include_timing) {
+  std::string j = "{\n";
+  auto kv = [&j](const std::string& k, const std::string& v) { j += "  \"" + k + "\": " + v + ",\n"; };
+  kv("name", "\"" + s.name + "\"");
+  kv("duration_s", num(s.duration_s));
+  kv("body_radius_m", num(s.body_radius_m));
+  kv("min_clearance_m", num(s.min_clearance_m));
+  kv("collision", s.collision ? "true" : "false");
+  kv("max_deviation_m", num(s.max_deviation_m));
+  kv("rms_tracking_error_m", num(s.rms_tracking_error_m));
+  kv("final_error_m", num(s.final_error_m));
+  kv("zone_exit_time_s", num(s.zone_exit_time_s));
+  kv("recovery_time_s", num(s.recovery_time_s));
+  kv("recovered", s.recovered ? "true" : "false");
+  kv("max_tilt_deg", num(s.max_tilt_deg));
+  kv("motor_saturation_fraction", num(s.motor_saturation_fraction));
+  kv("rejected_steps", std::to_string(s.rejected_steps));
+  kv("finite", s.finite ? "true" : "false");
+  std::string obs = "[";
+  for (std::size_t m = 0; m < s.obstacles.size(); ++m) {
+    const auto& o = s.obstacles[m];
+    obs += std::string(m ? ", " : "") + "{\"min_clearance_m\": " + num(o.min_clearance_m) +
+           ", \"time_of_min_s\": " + num(o.time_of_min_s) + "}";
+  }
+  obs += "]";
+  if (include_timing) {
+    kv("obstacles", obs);
+    j += "  \"realtime_factor\": " + num(s.realtime_factor) + "\n}\n";
+  } else {
+    j += "  \"obstacles\": " + obs + "\n}\n";
+  }
+  return j;
+}
+
+std::string obstacles_csv(const Summary& s) {
+  std::string out = "index,t_closest_s,x_m,y_m,z_m,radius_m,zone_radius_m,min_clearance_m\n";
+  for (std::size_t m = 0; m < s.obstacles.size(); ++m) {
+    const auto& o = s.obstacles[m];
+    std::string line = std::to_string(m);
+    put(line, o.time_of_min_s);
+    put3(line, o.pos_at_min_W_m);
+    put(line, o.radius_m);
+    put(line, o.zone_radius_m);
+    put(line, o.min_clearance_m);
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace lfc::scenario
