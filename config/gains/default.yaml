@@ -30,11 +30,11 @@ attitude:
   rate_d_cutoff_hz: 40
 lfc:
   k_s: [1.0, 1.0, 1.0]
-  k_cl: [1.0, 1.0, 1.0]
-  k_ob: [4.0, 4.0, 4.0]
+  k_cl: [2.5, 2.5, 2.5]
+  k_ob: [4, 4, 4]
   k_p: [0.2, 0.2, 0.2]
   k_d: [0.1, 0.1, 0.1]
-  field_amplitude_mps: [2.0, 2.0, 0.0]
+  field_amplitude_mps: [6, 6, 0.0]
   zone_sigmas: 2.5
   cutoff_sigmas: 4.0
   lateral_gain: 1.0
