@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "lfc/rt/event.hpp"
+#include "lfc/rt/latest_value.hpp"
+#include "stress_scale.hpp"
+
+using lfc::rt::Event;
+using lfc::rt::LatestValue;
+using lfc::rt::WaitResult;
+using lfc::rt::test::mix;
+using lfc::rt::test::scaled;
+
+namespace {
+
+// 80 bytes: ten words, so a torn copy (half old, half new) is visible.
+struct State {
+  std::uint64_t seq = 0;
+  std::array<std::uint64_t, 8> words{};
+  std::uint64_t checksum = 0;
+};
+
+State make_state(std::uint64_t seq) {
+  State s;
+  s.seq = seq;
+  s.checksum = seq;
+  for (std::size_t i = 0; i < s.words.size(); ++i) {
+    s.words[i] = mix(seq, i);
+    s.checksum += s.words[i];
+  }
+  return s;
+}
+
+bool whole(const State& s) {
+  std::uint64_t c = s.seq;
+  for (std::size_t i = 0; i < s.words.size(); ++i) {
+    if (s.words[i] != mix(s.seq, i)) return false;
+    c += s.words[i];
+  }
+  return c == s.checksum;
+}
+
+}  // namespace
+
+TEST(LatestValue, NothingBeforeTheFirstWrite) {
+  LatestValue<State> lv;
+  State s = make_state(7);
+  EXPECT_EQ(lv.read(s), 0u);
+  EXPECT_EQ(s.seq, 7u);  // untouched
+  EXPECT_EQ(lv.version(), 0u);
+}
+
+TEST(LatestValue, ReadReturnsTheNewestWriteAndItsVersion) {
+  LatestValue<State> lv;
+  for (std::uint64_t i = 1; i <= 10; ++i) lv.write(make_state(100 + i));
+  State s;
+  EXPECT_EQ(lv.read(s), 10u);
+  EXPECT_EQ(s.seq, 110u);
+  EXPECT_TRUE(whole(s));
+  EXPECT_EQ(lv.version(), 10u);
+  EXPECT_EQ(lv.failed_reads(), 0u);
+}
+
+TEST(LatestValue, WriteSignalsTheAttachedEvent) {
+  Event ev;
+  LatestValue<int> lv(&ev);
+  EXPECT_EQ(ev.wait_for(1'000'000), WaitResult::kTimeout);
+  lv.write(1);
+  lv.write(2);  // coalesces with the first
+  EXPECT_EQ(ev.wait_for(1'000'000'000), WaitResult::kSignaled);
+  EXPECT_EQ(ev.wait_for(1'000'000), WaitResult::kTimeout);
+  EXPECT_EQ(ev.signals(), 2u);
+  EXPECT_GT(ev.last_signal_ns(), 0);
+}
+
+// One writer, three readers, millions of writes of a 10-word value: no reader ever sees a torn
+// value, versions never go backwards, and the version always matches the value's own sequence.
+TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
+  const std::uint64_t n = scaled(2'000'000);
+  auto lv = std::make_unique<LatestValue<State>>();
+  std::atomic<bool> done{false};
+  constexpr int kReaders = 3;
+  std::array<std::uint64_t, kReaders> torn{}, backwards{}, mismatched{}, reads{};
+  std::vector<std::thread> readers;
+  for (int r = 0; r < kReaders; ++r) {
+    readers.emplace_back([&, r] {
+      std::uint64_t last = 0;
+      State s;
+      while (!done.load(std::memory_order_acquire)) {
+        const std::uint64_t v = lv->read(s);
+        if (v == 0) continue;
+        ++reads[static_cast<std::size_t>(r)];
+        if (!whole(s)) ++torn[static_cast<std::size_t>(r)];
+        if (v < last) ++backwards[static_cast<std::size_t>(r)];
+        if (s.seq != v) ++mismatched[static_cast<std::size_t>(r)];
+        last = v;
+      }
+    });
+  }
+  for (std::uint64_t i = 1; i <= n; ++i) lv->write(make_state(i));
+  done.store(true, std::memory_order_release);
+  for (auto& t : readers) t.join();
+  State last;
+  EXPECT_EQ(lv->read(last), n);
+  EXPECT_EQ(last.seq, n);
+  for (int r = 0; r < kReaders; ++r) {
+    const auto i = static_cast<std::size_t>(r);
+    EXPECT_EQ(torn[i], 0u) << "reader " << r;
+    EXPECT_EQ(backwards[i], 0u) << "reader " << r;
+    EXPECT_EQ(mismatched[i], 0u) << "reader " << r;
+    EXPECT_GT(reads[i], 0u) << "reader " << r << " never read";
+  }
+  std::printf("latest-value stress: %llu writes, reads per reader %llu/%llu/%llu, failed (gave up) %llu\n",
+              static_cast<unsigned long long>(n), static_cast<unsigned long long>(reads[0]),
+              static_cast<unsigned long long>(reads[1]), static_cast<unsigned long long>(reads[2]),
+              static_cast<unsigned long long>(lv->failed_reads()));
+}
