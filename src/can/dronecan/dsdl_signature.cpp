@@ -67,7 +67,9 @@ DsdlDefinition normalize_dsdl(std::string_view full_name, std::string_view text)
       out << "\n@union";
       continue;
     }
-    if (line.find('=') != std::string_view::npos) continue;  // constants do not enter the signature
+    // Constants ("type NAME = value") do not enter the signature; "<=" inside [] is an array bound.
+    const std::size_t close = line.rfind(']');
+    if (line.find('=', close == std::string_view::npos ? 0 : close) != std::string_view::npos) continue;
     std::vector<std::string_view> tok = split_ws(line);
     std::string cast = "saturated";
     if (!tok.empty() && (tok[0] == "saturated" || tok[0] == "truncated")) {
