@@ -6,3 +6,15 @@ lfc_test(test_dronecan_transfer SOURCES test_dronecan_transfer.cpp LIBS lfc::dro
 lfc_test(test_dronecan_trackers SOURCES test_dronecan_trackers.cpp LIBS lfc::dronecan)
 lfc_test(test_dsdl_signature SOURCES test_dsdl_signature.cpp LIBS lfc::dronecan)
 target_compile_definitions(test_dsdl_signature PRIVATE LFC_DSDL_DIR="${PROJECT_SOURCE_DIR}/idl/dsdl")
+
+# The lfc-can tool, run as a program (label unit: no CAN needed).
+foreach(case
+    encode_raw_command_golden encode_multi_frame_golden encode_node_status_golden decode_golden_to_json
+    decode_candump_log_from_stdin round_trip_every_type encode_unknown_field_is_named
+    encode_out_of_range_is_named encode_unknown_type_is_named encode_bad_option
+    decode_malformed_line_is_reported_and_the_rest_decoded decode_crc_mismatch_is_reported
+    decode_truncated_transfer_is_reported decode_foreign_frames_are_notes_only decode_survives_arbitrary_bytes
+    decode_missing_file_is_named dump_missing_interface_is_named no_arguments_prints_usage)
+  add_test(NAME lfc_can_tool.${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lfc_can_tool_test.sh ${case} $<TARGET_FILE:lfc-can>)
+  set_tests_properties(lfc_can_tool.${case} PROPERTIES LABELS unit TIMEOUT 60)
+endforeach()
