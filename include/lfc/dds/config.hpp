@@ -1,0 +1,64 @@
+#pragma once
+// The `dds:` section of the daemon's YAML configuration, shared with lfc-topic so both use the
+// same domain, QoS profile file and topic names. Read once at start-up (not RT-safe, throws
+// lfc::config::ConfigError "file:line: dds.key: reason").
+//
+//   dds:
+//     domain_id: 0                        # 0-232
+//     qos_file: config/qos/lfc_qos.xml    # relative to the source tree or absolute
+//     topic_prefix: rt/lfc                # rt/lfc/odom, rt/lfc/mode, ...
+//     mocap:
+//       topic: rt/vrpn_mocap/lfc1/pose    # geometry_msgs/msg/PoseStamped per rigid body
+//       input_frame: enu                  # enu (ROS) | ned
+//       stamp_mode: synced                # synced | estimate_offset | receive_time
+//       ...                               # every MocapConfig field, same names and units
+//     commands:                           # CommandLimits fields
+//       max_altitude_m: 3.0
+
+#include "lfc/common/config.hpp"
+#include "lfc/dds/command_validator.hpp"
+#include "lfc/dds/mocap_filter.hpp"
+
+#include <string>
+
+namespace lfc::dds {
+
+/// Topic names; every one is "rt/..." so ROS 2 sees it as the ROS topic without "rt".
+struct TopicNames {
+  std::string mocap_pose = "rt/vrpn_mocap/lfc1/pose";  // in: PoseStamped
+  std::string obstacles = "rt/lfc/obstacles";          // in: lfc_msgs/ObstacleArray
+  std::string command = "rt/lfc/command";              // in: lfc_msgs/Command
+  std::string command_ack = "rt/lfc/command_ack";      // out: lfc_msgs/CommandAck
+  std::string odom = "rt/lfc/odom";                    // out: nav_msgs/Odometry (vehicle state)
+  std::string pose = "rt/lfc/pose";                    // out: PoseStamped (for RViz/Foxglove)
+  std::string reference = "rt/lfc/reference";          // out: lfc_msgs/Reference
+  std::string setpoint = "rt/lfc/setpoint";            // out: lfc_msgs/PositionSetpoint
+  std::string mode = "rt/lfc/mode";                    // out: lfc_msgs/FlightMode
+  std::string health = "rt/lfc/health";                // out: lfc_msgs/Health
+
+  /// All names under `prefix` (default "rt/lfc"), mocap topic unchanged.
+  static TopicNames with_prefix(const std::string& prefix);
+};
+
+struct DdsConfig {
+  int domain_id = 0;
+  std::string qos_file;  // absolute path after loading; defaults to the installed profile
+  TopicNames topics;
+  MocapConfig mocap;
+  CommandLimits command_limits;
+  std::string world_frame_id = "world";  // header.frame_id of published poses
+  std::string body_frame_id = "base_link";
+
+  /// Defaults (domain 0, the source tree's config/qos/lfc_qos.xml).
+  static DdsConfig defaults();
+  /// Reads a `dds` section; finish() is called on it and its `mocap` and `commands` children.
+  static DdsConfig from_section(const lfc::config::Section& dds);
+};
+
+/// Reads a MocapConfig from a `mocap` section (keys = field names) and validates it.
+MocapConfig mocap_config_from_section(const lfc::config::Section& s);
+
+/// The source tree's profile file (config/qos/lfc_qos.xml).
+std::string default_qos_file();
+
+}  // namespace lfc::dds

@@ -1,0 +1,219 @@
+#pragma once
+// lfc::dds value types: what the rest of lfc sees of DDS. Generated DDS types (geometry_msgs::,
+// nav_msgs::, lfc_msgs::) stop at the adapter (conversions.hpp); every type here is a small,
+// trivially copyable value so the real-time threads can pass it through SPSC queues and
+// latest-value buffers without allocating.
+//
+// Frames: W is the world frame, ENU (z up); B is the body frame, FLU (thrust along +z_B).
+// Stamps: *_stamp_ns are CLOCK_MONOTONIC (lfc::mono_now_ns()) unless the name says otherwise
+// (capture_realtime_ns is the sender's CLOCK_REALTIME stamp, carried as received).
+// "Unset" is written down per field; a default-constructed value is a valid "nothing yet".
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+namespace lfc::dds {
+
+/// A fixed-capacity, NUL-terminated text field (reasons, names) that keeps values trivially
+/// copyable. Longer input is truncated. RT-safe.
+template <std::size_t N>
+struct FixedText {
+  std::array<char, N> chars{};
+  FixedText() = default;
+  FixedText(std::string_view s) { assign(s); }  // NOLINT: implicit on purpose
+  void assign(std::string_view s) noexcept {
+    const std::size_t n = s.size() < N - 1 ? s.size() : N - 1;
+    for (std::size_t i = 0; i < n; ++i) chars[i] = s[i];
+    chars[n] = '\0';
+  }
+  [[nodiscard]] std::string_view view() const noexcept { return {chars.data()}; }
+  [[nodiscard]] bool empty() const noexcept { return chars[0] == '\0'; }
+};
+
+/// One processed mocap pose of the vehicle's rigid body: the mocap RT thread's output.
+struct MocapSample {
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();     // latency-compensated when enabled
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // as measured (not predicted)
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();   // Kalman filter estimate
+  Eigen::Vector3d measured_pos_W_m = Eigen::Vector3d::Zero();  // the raw measurement, in W
+  std::int64_t capture_stamp_ns = 0;    // capture time mapped to CLOCK_MONOTONIC
+  std::int64_t capture_realtime_ns = 0;  // header stamp as sent (sender's CLOCK_REALTIME)
+  std::int64_t receive_stamp_ns = 0;    // CLOCK_MONOTONIC when taken from DDS
+  std::int64_t valid_at_ns = 0;         // CLOCK_MONOTONIC instant pos_W_m refers to
+  double age_s = 0.0;                   // receive minus capture (the latency compensated)
+  bool vel_valid = false;               // false until the filter has seen two samples
+  std::uint64_t seq = 0;                // accepted-sample counter, from 1
+};
+
+enum class ObstacleShape : std::uint8_t { Cylinder = 0, Sphere = 1 };
+
+/// One obstacle (lfc_msgs/msg/Obstacle), world frame.
+struct ObstacleState {
+  std::uint32_t id = 0;
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
+  ObstacleShape shape = ObstacleShape::Cylinder;
+  double radius_m = 0.0;
+  double height_m = 0.0;
+  double detection_radius_m = 0.0;
+  Eigen::Vector3d zone_gain_mps = Eigen::Vector3d::Zero();  // a_x, a_y, a_z (paper eq. 15)
+  Eigen::Vector3d zone_extent_m = Eigen::Vector3d::Zero();  // c_x, c_y, c_z (paper eq. 15)
+  std::int64_t stamp_ns = 0;  // CLOCK_MONOTONIC, mapped from the header stamp
+};
+
+inline constexpr std::size_t kMaxObstacles = 32;  // = the IDL sequence bound
+
+struct ObstacleSet {
+  std::array<ObstacleState, kMaxObstacles> items{};
+  std::size_t count = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+/// The command kinds (values = lfc_msgs::msg::Command_Constants).
+enum class CommandKind : std::uint8_t {
+  Unknown = 0,
+  Arm = 1,
+  Disarm = 2,
+  Takeoff = 3,
+  Land = 4,
+  StartTrajectory = 5,
+  StopTrajectory = 6,
+  Kill = 7,
+};
+[[nodiscard]] std::string_view to_string(CommandKind k) noexcept;
+/// Parses "arm", "takeoff", "start_trajectory"...; Unknown when not a kind.
+[[nodiscard]] CommandKind command_kind_from_string(std::string_view s) noexcept;
+
+/// A command that passed validation, for the daemon's state machine.
+struct CommandRequest {
+  std::uint32_t request_id = 0;
+  CommandKind kind = CommandKind::Unknown;
+  std::uint8_t raw_kind = 0;         // as received (Unknown kinds keep their number here)
+  double altitude_m = 0.0;           // Takeoff
+  FixedText<65> trajectory;          // StartTrajectory
+  Eigen::Vector3d target_W_m = Eigen::Vector3d::Zero();  // StartTrajectory
+  double speed_mps = 0.0;            // StartTrajectory
+  double duration_s = 0.0;           // StartTrajectory; 0 = until stopped
+  std::int64_t receive_stamp_ns = 0;
+};
+
+struct CommandAckOut {
+  std::uint32_t request_id = 0;
+  std::uint8_t raw_kind = 0;
+  bool accepted = false;
+  FixedText<129> reason;  // empty when accepted
+};
+
+/// Vehicle state for rt/lfc/odom (nav_msgs/msg/Odometry).
+struct StateOut {
+  std::int64_t stamp_ns = 0;
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();  // published in B as ROS requires
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();
+};
+
+/// rt/lfc/reference (lfc_msgs/msg/Reference).
+struct ReferenceOut {
+  std::int64_t stamp_ns = 0;
+  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_W_mps2 = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  Eigen::Vector3d ideal_pos_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ideal_vel_W_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d obstacle_vel_W_mps = Eigen::Vector3d::Zero();
+  std::uint32_t obstacles_in_zone = 0;
+};
+
+/// rt/lfc/setpoint (lfc_msgs/msg/PositionSetpoint).
+struct SetpointOut {
+  std::int64_t stamp_ns = 0;
+  double thrust_N = 0.0;
+  Eigen::Quaterniond q_WB_des = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d force_W_N = Eigen::Vector3d::Zero();
+  double yaw_rate_radps = 0.0;
+  bool saturated = false;
+};
+
+/// Flight modes (values = lfc_msgs::msg::FlightMode_Constants).
+enum class FlightModeKind : std::uint8_t {
+  Disarmed = 0, Armed = 1, Takeoff = 2, Hover = 3, Trajectory = 4, Landing = 5, Failsafe = 6,
+  Killed = 7,
+};
+[[nodiscard]] std::string_view to_string(FlightModeKind m) noexcept;
+
+/// rt/lfc/mode (lfc_msgs/msg/FlightMode).
+struct FlightModeOut {
+  std::int64_t stamp_ns = 0;
+  FlightModeKind mode = FlightModeKind::Disarmed;
+  FixedText<129> reason;
+};
+
+struct ThreadStatsOut {
+  FixedText<33> name;
+  double period_s = 0.0;
+  std::uint64_t cycles = 0;
+  std::uint64_t deadline_misses = 0;
+  double wakeup_latency_mean_us = 0.0;
+  double wakeup_latency_max_us = 0.0;
+  double exec_time_max_us = 0.0;
+  std::uint32_t faults = 0;
+};
+
+struct CanNodeOut {
+  std::uint8_t node_id = 0;
+  std::uint8_t health = 0;
+  std::uint8_t mode = 0;
+  std::uint32_t uptime_sec = 0;
+  double age_s = 0.0;
+  bool online = false;
+};
+
+struct EscOut {
+  std::uint8_t esc_index = 0;
+  std::uint32_t error_count = 0;
+  double voltage_V = 0.0;
+  double current_A = 0.0;
+  double temperature_K = 0.0;
+  std::int32_t rpm = 0;
+  std::uint8_t power_rating_pct = 0;
+  double age_s = 0.0;
+  bool online = false;
+};
+
+/// Mocap input counters and rates (lfc_msgs/msg/MocapStatus).
+struct MocapStatusOut {
+  double rate_hz = 0.0;
+  bool rate_ok = false;
+  double age_ms = 0.0;
+  double latency_ms = 0.0;
+  std::uint64_t received = 0;
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected_nan = 0;
+  std::uint64_t rejected_stale = 0;
+  std::uint64_t rejected_out_of_order = 0;
+  std::uint64_t rejected_jump = 0;
+  std::uint64_t rejected_future = 0;
+};
+
+/// rt/lfc/health (lfc_msgs/msg/Health). Arrays hold `*_count` valid entries.
+struct HealthOut {
+  std::int64_t stamp_ns = 0;
+  std::array<ThreadStatsOut, 16> threads{};
+  std::size_t thread_count = 0;
+  std::array<CanNodeOut, 16> can_nodes{};
+  std::size_t can_node_count = 0;
+  std::array<EscOut, 8> escs{};
+  std::size_t esc_count = 0;
+  MocapStatusOut mocap;
+  std::uint32_t faults = 0;
+  FixedText<257> fault_text;
+};
+
+}  // namespace lfc::dds

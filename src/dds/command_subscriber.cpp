@@ -1,0 +1,42 @@
+#include "lfc/dds/command_subscriber.hpp"
+
+#include "lfc/common/clock.hpp"
+#include "lfc/dds/conversions.hpp"
+
+namespace lfc::dds {
+
+CommandSubscriber::CommandSubscriber(Participant& p, const TopicNames& topics, const CommandLimits& limits)
+    : validator_(limits),
+      reader_(p, topics.command, QosClass::Command),
+      ack_writer_(p, topics.command_ack, QosClass::Command) {
+  reader_.get()->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+}
+
+fdds::StatusCondition& CommandSubscriber::condition() noexcept { return reader_.get()->get_statuscondition(); }
+
+bool CommandSubscriber::poll(CommandRequest& out) {
+  while (reader_.take(sample_, info_)) {
+    ++received_;
+    CommandRequest c = command_from_msg(sample_, lfc::mono_now_ns());
+    FixedText<129> reason;
+    if (validator_.validate(c, reason)) {
+      out = c;
+      return true;
+    }
+    ++rejected_;
+    ack(c, false, reason.view());
+  }
+  return false;
+}
+
+bool CommandSubscriber::ack(const CommandRequest& c, bool accepted, std::string_view reason) {
+  CommandAckOut a;
+  a.request_id = c.request_id;
+  a.raw_kind = c.raw_kind;
+  a.accepted = accepted;
+  a.reason.assign(accepted ? std::string_view() : reason);
+  to_msg(a, ack_);
+  return ack_writer_.write(ack_);
+}
+
+}  // namespace lfc::dds

@@ -1,0 +1,78 @@
+#include "lfc/dds/command_validator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace lfc::dds {
+namespace {
+
+bool in_range(double v, double lo, double hi, const char* field, FixedText<129>& reason) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return true;
+  std::snprintf(reason.chars.data(), reason.chars.size(), "%s %g is outside [%g, %g]", field, v, lo, hi);
+  return false;
+}
+
+}  // namespace
+
+CommandLimits command_limits_from_section(const lfc::config::Section& s) {
+  using lfc::config::Range;
+  CommandLimits l;
+  l.min_altitude_m = s.number("min_altitude_m", l.min_altitude_m, Range{0.0, 100.0});
+  l.max_altitude_m = s.number("max_altitude_m", l.max_altitude_m, Range{0.0, 100.0});
+  l.max_speed_mps = s.number("max_speed_mps", l.max_speed_mps, Range{0.01, 50.0});
+  l.max_duration_s = s.number("max_duration_s", l.max_duration_s, Range{0.0, 86400.0});
+  const auto lo = s.numbers<3>("arena_min_W_m", {l.arena_min_W_m.x(), l.arena_min_W_m.y(), l.arena_min_W_m.z()},
+                               Range{-1000.0, 1000.0});
+  const auto hi = s.numbers<3>("arena_max_W_m", {l.arena_max_W_m.x(), l.arena_max_W_m.y(), l.arena_max_W_m.z()},
+                               Range{-1000.0, 1000.0});
+  l.arena_min_W_m = {lo[0], lo[1], lo[2]};
+  l.arena_max_W_m = {hi[0], hi[1], hi[2]};
+  if (l.min_altitude_m > l.max_altitude_m) throw s.error("min_altitude_m", "must not exceed max_altitude_m");
+  if ((l.arena_min_W_m.array() >= l.arena_max_W_m.array()).any()) {
+    throw s.error("arena_min_W_m", "must be below arena_max_W_m on every axis");
+  }
+  return l;
+}
+
+CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
+  if (!(limits.min_altitude_m <= limits.max_altitude_m) || !(limits.max_speed_mps > 0.0) ||
+      !(limits.max_duration_s >= 0.0) || (limits.arena_min_W_m.array() >= limits.arena_max_W_m.array()).any()) {
+    throw std::invalid_argument("CommandValidator: inconsistent limits (altitude, speed, duration or arena box)");
+  }
+}
+
+bool CommandValidator::validate(const CommandRequest& c, FixedText<129>& reason) const noexcept {
+  reason.assign("");
+  switch (c.kind) {
+    case CommandKind::Unknown:
+      std::snprintf(reason.chars.data(), reason.chars.size(),
+                    "unknown command kind %u (known: 1 arm .. 7 kill)", static_cast<unsigned>(c.raw_kind));
+      return false;
+    case CommandKind::Takeoff:
+      return in_range(c.altitude_m, limits_.min_altitude_m, limits_.max_altitude_m, "altitude_m", reason);
+    case CommandKind::StartTrajectory: {
+      if (c.trajectory.empty()) {
+        reason.assign("trajectory name is empty");
+        return false;
+      }
+      static constexpr const char* kAxis[] = {"target_m.x", "target_m.y", "target_m.z"};
+      for (int i = 0; i < 3; ++i) {
+        if (!in_range(c.target_W_m[i], limits_.arena_min_W_m[i], limits_.arena_max_W_m[i], kAxis[i], reason)) {
+          return false;
+        }
+      }
+      if (!in_range(c.speed_mps, 1e-3, limits_.max_speed_mps, "speed_mps", reason)) return false;
+      return in_range(c.duration_s, 0.0, limits_.max_duration_s, "duration_s", reason);
+    }
+    case CommandKind::Arm:
+    case CommandKind::Disarm:
+    case CommandKind::Land:
+    case CommandKind::StopTrajectory:
+    case CommandKind::Kill:
+      return true;
+  }
+  return false;
+}
+
+}  // namespace lfc::dds
