@@ -18,3 +18,19 @@ foreach(case
   add_test(NAME lfc_can_tool.${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lfc_can_tool_test.sh ${case} $<TARGET_FILE:lfc-can>)
   set_tests_properties(lfc_can_tool.${case} PROPERTIES LABELS unit TIMEOUT 60)
 endforeach()
+
+# Replays the kept fuzz inputs (label unit, every build).
+lfc_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS lfc_can_fuzz_decoder)
+target_compile_definitions(test_fuzz_regressions PRIVATE
+  LFC_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
+
+# libFuzzer run (label fuzz, LFC_FUZZ=ON builds): 20 s from the kept inputs. New corpus entries
+# go to the build tree; a crash input lands in build/.../fuzz-artifacts/ and is to be copied
+# into tests/can/fuzz-regressions/ with the fix.
+if(TARGET fuzz_dronecan_decoder)
+  set(fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz.dronecan_decoder
+    COMMAND sh -c "mkdir -p '${fuzz_work}/corpus' '${fuzz_work}/artifacts' && exec \"$0\" -max_total_time=20 -timeout=5 -rss_limit_mb=1024 -print_final_stats=1 -artifact_prefix='${fuzz_work}/artifacts/' '${fuzz_work}/corpus' '${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions'"
+            $<TARGET_FILE:fuzz_dronecan_decoder>)
+  set_tests_properties(fuzz.dronecan_decoder PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()

@@ -51,7 +51,7 @@ std::uint8_t BitReader::get_group(unsigned n) noexcept {
     } else {
       underflow_ = true;
     }
-    g = static_cast<std::uint8_t>((g << 1) | bit);
+    g = static_cast<std::uint8_t>((static_cast<unsigned>(g) << 1U) | bit);
   }
   return g;
 }

@@ -17,10 +17,10 @@ class Crc16 {
  public:
   constexpr Crc16() noexcept = default;
   constexpr void add(std::uint8_t byte) noexcept {
-    value_ = static_cast<std::uint16_t>(value_ ^ static_cast<std::uint16_t>(byte << 8));
+    value_ = static_cast<std::uint16_t>(value_ ^ (static_cast<unsigned>(byte) << 8U));
     for (int i = 0; i < 8; ++i) {
-      value_ = (value_ & 0x8000U) != 0 ? static_cast<std::uint16_t>((value_ << 1) ^ 0x1021U)
-                                       : static_cast<std::uint16_t>(value_ << 1);
+      const unsigned shifted = static_cast<unsigned>(value_) << 1U;
+      value_ = static_cast<std::uint16_t>((value_ & 0x8000U) != 0 ? shifted ^ 0x1021U : shifted);
     }
   }
   constexpr void add(std::span<const std::uint8_t> bytes) noexcept {
