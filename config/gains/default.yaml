@@ -10,6 +10,7 @@ position:
     i_limit: [1.0, 1.0, 2.0]   # m/s^2
     d_limit: [6.0, 6.0, 6.0]   # m/s^2
     out_limit: [8.0, 8.0, 6.0] # m/s^2
+    i_zone: [0.1, 0.1, 0.1]    # m: integrate only near the reference
   max_tilt_deg: 35
   min_thrust_ratio: 0.05
   max_thrust_ratio: 0.95

@@ -58,7 +58,11 @@ Status AttitudeController::update(const Eigen::Quaterniond& q_WB, const Eigen::V
   rate_sp = rate_sp.cwiseMax(-config_.max_rate_radps).cwiseMin(config_.max_rate_radps);
 
   const Eigen::Vector3d rate_err = rate_sp - omega_B_radps;
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.rate_d_cutoff_hz * dt_s);
+  if (dt_s != alpha_dt_s_) {  // the loop rate rarely changes: cache the filter coefficient
+    alpha_dt_s_ = dt_s;
+    alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.rate_d_cutoff_hz * dt_s);
+  }
+  const double alpha = alpha_;
   Eigen::Vector3d rate_err_dot = zero;
   if (state_.initialized) {
     const Eigen::Vector3d filtered = state_.filtered_rate_error_radps + alpha * (rate_err - state_.filtered_rate_error_radps);

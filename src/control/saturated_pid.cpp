@@ -1,6 +1,7 @@
 #include "lfc/control/saturated_pid.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lfc::control {
 
@@ -13,6 +14,7 @@ PidConfig PidConfig::from_section(const config::Section& s, double max_gain, dou
   c.i_limit = read_vector3(s, "i_limit", c.i_limit);
   c.d_limit = read_vector3(s, "d_limit", c.d_limit);
   c.out_limit = read_vector3(s, "out_limit", c.out_limit);
+  c.i_zone = read_vector3(s, "i_zone", c.i_zone);
   c.validate(Checker(s), max_gain, max_limit);
   return c;
 }
@@ -25,6 +27,7 @@ void PidConfig::validate(const Checker& c, double max_gain, double max_limit) co
   c.range("i_limit", i_limit, 0.0, 1e9);
   c.range("d_limit", d_limit, 0.0, 1e9);
   c.range("out_limit", out_limit, 1e-6, std::max(max_limit, 1e-6));
+  c.range("i_zone", i_zone, 0.0, 1e9);
 }
 
 const Eigen::Vector3d& SaturatedPid3::update(const Eigen::Vector3d& error, const Eigen::Vector3d& error_rate,
@@ -33,7 +36,7 @@ const Eigen::Vector3d& SaturatedPid3::update(const Eigen::Vector3d& error, const
     const double p = std::clamp(config_.kp[i] * error[i], -config_.p_limit[i], config_.p_limit[i]);
     const double d = std::clamp(config_.kd[i] * error_rate[i], -config_.d_limit[i], config_.d_limit[i]);
     double integral = state_.integral[i];
-    if (freeze[i] == 0.0) integral += error[i] * dt_s;
+    if (freeze[i] == 0.0 && std::abs(error[i]) <= config_.i_zone[i]) integral += error[i] * dt_s;
     if (config_.ki[i] > 0.0) {
       const double bound = config_.i_limit[i] / config_.ki[i];
       integral = std::clamp(integral, -bound, bound);

@@ -41,7 +41,13 @@ Disturbance DisturbanceModel::at(double t_s) const noexcept {
   return d;
 }
 
-Quadrotor::Quadrotor(const VehicleParams& params) : params_(params) { params_.validate(); }
+Quadrotor::Quadrotor(const VehicleParams& params) : params_(params) {
+  params_.validate();
+  for (int i = 0; i < kMotorCount; ++i) {
+    motor_pos_B_m_[static_cast<std::size_t>(i)] = params_.motor_position_B_m(i);
+    motor_yaw_sign_[static_cast<std::size_t>(i)] = VehicleParams::motor_yaw_sign(i);
+  }
+}
 
 void Quadrotor::reset(const QuadState& s) {
   state_ = s;
@@ -85,8 +91,8 @@ Quadrotor::Vec Quadrotor::derivative(const Vec& x, const std::array<double, kMot
     const double s = std::clamp(x[13 + i], params_.motor_min_speed_radps, params_.motor_max_speed_radps);
     const double f = kf * s * s;
     thrust += f;
-    const Eigen::Vector3d r = params_.motor_position_B_m(i);
-    torque += Eigen::Vector3d(r.y() * f, -r.x() * f, VehicleParams::motor_yaw_sign(i) * kappa * s * s);
+    const Eigen::Vector3d& r = motor_pos_B_m_[static_cast<std::size_t>(i)];
+    torque += Eigen::Vector3d(r.y() * f, -r.x() * f, motor_yaw_sign_[static_cast<std::size_t>(i)] * kappa * s * s);
     dx[13 + i] = (speed_cmd[static_cast<std::size_t>(i)] - x[13 + i]) / params_.motor_time_constant_s;
   }
   const Eigen::Vector3d force_W = q * Eigen::Vector3d(0.0, 0.0, thrust) -

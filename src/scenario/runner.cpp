@@ -3,7 +3,7 @@
 #include "lfc/model/mixer.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -23,6 +23,13 @@ void put3(std::string& line, const Eigen::Vector3d& v) {
   for (int i = 0; i < 3; ++i) put(line, v[i]);
 }
 
+// CPU time of this thread: the speed on one core, whatever else the machine is doing.
+double thread_cpu_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[40];
@@ -35,7 +42,7 @@ std::string num(double v) {
 Runner::Runner(const Scenario& scenario) : sc_(scenario) {}
 
 Summary Runner::run(std::ostream* csv) {
-  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start_s = thread_cpu_s();
   const double dt = 1.0 / kPhysicsRate_hz;
   const double dt_ctrl = dt * kControlDivider;
 
@@ -78,6 +85,7 @@ Summary Runner::run(std::ostream* csv) {
   long rms_count = 0;
   long sat_count = 0;
   double last_big_error_s = -1.0;
+  double min_cos_tilt = 1.0;
   model::MixerOutput mix;
   guidance::TrajectorySample leader = sc_.reference.sample(0.0);
   std::string line;
@@ -117,8 +125,8 @@ Summary Runner::run(std::ostream* csv) {
       sq_err += err * err;
       ++rms_count;
     }
-    const Eigen::Vector3d z_B = x.q_WB * Eigen::Vector3d::UnitZ();
-    sum.max_tilt_deg = std::max(sum.max_tilt_deg, std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / std::numbers::pi);
+    // z component of z_B in W: 1 - 2 (qx^2 + qy^2)
+    min_cos_tilt = std::min(min_cos_tilt, 1.0 - 2.0 * (x.q_WB.x() * x.q_WB.x() + x.q_WB.y() * x.q_WB.y()));
     sum.finite = sum.finite && finite(x.pos_W_m) && finite(x.vel_W_mps) && finite(x.q_WB.coeffs());
 
     if (csv != nullptr && k % kLogDivider == 0) {
@@ -154,14 +162,15 @@ Summary Runner::run(std::ostream* csv) {
     if (plant.step(mix.command, dt) != Status::ok) ++sum.rejected_steps;
   }
 
+  sum.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   sum.final_error_m = (plant.state().pos_W_m - leader.pos_W_m).norm();
   sum.rms_tracking_error_m = rms_count > 0 ? std::sqrt(sq_err / static_cast<double>(rms_count)) : 0.0;
   sum.collision = sum.min_clearance_m < sc_.vehicle.body_radius_m;
   sum.recovered = sum.final_error_m <= kBackWithin_m;
   if (sum.zone_exit_time_s >= 0.0) sum.recovery_time_s = std::max(0.0, last_big_error_s - sum.zone_exit_time_s);
   sum.motor_saturation_fraction = static_cast<double>(sat_count) / static_cast<double>(std::max(steps, 1L));
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.realtime_factor = wall_s > 0.0 ? sc_.duration_s / wall_s : 0.0;
+  const double cpu_s = thread_cpu_s() - cpu_start_s;
+  sum.realtime_factor = cpu_s > 0.0 ? sc_.duration_s / cpu_s : 0.0;
   return sum;
 }
 

@@ -60,6 +60,8 @@ class AttitudeController {
   SaturatedPid3 attitude_pid_;
   SaturatedPid3 rate_pid_;
   AttitudeState state_;
+  double alpha_dt_s_ = 0.0;
+  double alpha_ = 0.0;
 };
 
 }  // namespace lfc::control

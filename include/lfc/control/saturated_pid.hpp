@@ -4,8 +4,9 @@
 //
 //   u = sat_out( sat_p(kp e) + sat_i(ki int e) + sat_d(kd de/dt) )
 // Anti-windup: the integral is clamped so |ki int e| <= i_limit, and an axis does not integrate
-// while its output is saturated in the direction the error pushes, or while the caller freezes
-// it (e.g. the tilt limit is active downstream).
+// while its output is saturated in the direction the error pushes, while |e| > i_zone (the
+// integrator is for the small steady offsets, not for the transients of a large step), or while
+// the caller freezes it (e.g. the tilt limit was active downstream at the previous update).
 //
 // Threading: one owner; update() is RT-safe. Inputs are assumed finite (callers check them).
 
@@ -26,8 +27,10 @@ struct PidConfig {
   Eigen::Vector3d i_limit = Eigen::Vector3d::Constant(1e9);
   Eigen::Vector3d d_limit = Eigen::Vector3d::Constant(1e9);
   Eigen::Vector3d out_limit = Eigen::Vector3d::Constant(1e9);
+  Eigen::Vector3d i_zone = Eigen::Vector3d::Constant(1e9);  ///< integrate only while |e| <= i_zone
 
-  /// Keys kp, ki, kd (required) and p_limit, i_limit, d_limit, out_limit (optional), each [x, y, z].
+  /// Keys kp, ki, kd (required) and p_limit, i_limit, d_limit, out_limit, i_zone (optional),
+  /// each [x, y, z].
   static PidConfig from_section(const config::Section& s, double max_gain, double max_limit);
   void validate(const Checker& c, double max_gain, double max_limit) const;
 };

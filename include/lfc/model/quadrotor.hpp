@@ -84,6 +84,8 @@ class Quadrotor {
   [[nodiscard]] Vec derivative(const Vec& x, const std::array<double, kMotorCount>& speed_cmd) const noexcept;
 
   VehicleParams params_;
+  std::array<Eigen::Vector3d, kMotorCount> motor_pos_B_m_;  // cached from params_
+  std::array<double, kMotorCount> motor_yaw_sign_{};
   QuadState state_;
   Disturbance disturbance_;
   MotorCommand last_cmd_{};

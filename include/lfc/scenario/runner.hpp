@@ -11,7 +11,9 @@
 // final_error_m (|p - ideal reference|), rms_tracking_error_m (over t >= warmup_s while no
 // detection zone contains the ideal reference), zone_exit_time_s (last time a zone contained the
 // ideal reference; -1 if never), recovery_time_s (from zone_exit_time_s to the last time the
-// error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end).
+// error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end), realtime_factor
+// (simulated seconds per second of this thread's CPU time, CSV writing included: the speed on
+// one core regardless of the machine's load).
 //
 // Not real-time code: allocates at set-up and writes the CSV through an ostream. The loop
 // itself does no allocation.
