@@ -50,8 +50,7 @@ add_library(lfc_dds
   command_subscriber.cpp
   telemetry_publisher.cpp
   type_registry.cpp
-  mcap_writer.cpp
-  mcap_reader.cpp
+  mcap.cpp
 )
 add_library(lfc::dds ALIAS lfc_dds)
 target_include_directories(lfc_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
@@ -60,6 +59,6 @@ lfc_target_warnings(lfc_dds)
 # Where config/qos/ lives, for the default profile path.
 target_compile_definitions(lfc_dds PRIVATE LFC_QOS_DEFAULT_FILE="${PROJECT_SOURCE_DIR}/config/qos/lfc_qos.xml")
 
-add_executable(lfc-topic lfc_topic_main.cpp)
+add_executable(lfc-topic lfc_topic_main.cpp lfc_topic_discovery.cpp)
 target_link_libraries(lfc-topic PRIVATE lfc::dds)
 lfc_target_warnings(lfc-topic)

@@ -1,1 +1,631 @@
-int main(){return 0;}
+// lfc-topic: inspect, publish to and record the lfc DDS topics (and any ROS 2 / DDS publisher
+// using the same types). Domain and QoS come from the daemon's configuration (--config, its
+// `dds:` section) or --domain / --qos.
+//
+// Exit codes: 0 ok; 1 command failed (rejected command, no samples); 2 usage or configuration
+// error; 3 DDS error (unknown topic, type mismatch, QoS incompatibility).
+#include "lfc/common/clock.hpp"
+#include "lfc/dds/config.hpp"
+#include "lfc/dds/conversions.hpp"
+#include "lfc/dds/entities.hpp"
+#include "lfc/dds/mcap.hpp"
+#include "lfc/dds/type_registry.hpp"
+
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lfc_msgs/msg/CommandAckPubSubTypes.h"
+#include "lfc_msgs/msg/CommandPubSubTypes.h"
+#include "lfc_topic_discovery.hpp"
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace lfc::dds;
+using namespace lfc::dds::tool;
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+constexpr int kOk = 0;
+constexpr int kFailed = 1;
+constexpr int kUsage = 2;
+constexpr int kDds = 3;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct ToolError : std::runtime_error {  // DDS-level problem, exit 3
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos FILE] COMMAND ...
+  list [--duration S]                      topics and types on the domain, publisher/subscriber counts
+  echo TOPIC [--json] [--count N] [--type T] [--timeout S]
+                                           one line per sample; --json with the IDL's field names
+  hz TOPIC [--duration S] [--window S] [--type T] [--timeout S]
+                                           rate, min/max interval, jitter (printed every second)
+  pub TOPIC --pose X Y Z [--yaw-deg D] [--rate HZ] [--count N] [--frame-id F]
+                                           test pose (geometry_msgs/msg/PoseStamped, stamped now)
+  pub TOPIC --command KIND [--altitude M] [--trajectory NAME] [--target X Y Z] [--speed MPS]
+            [--duration S] [--request-id N] [--ack-timeout S]
+                                           one lfc_msgs/msg/Command; waits for its CommandAck
+            KIND: arm disarm takeoff land start_trajectory stop_trajectory kill
+  pub TOPIC --type T --example [--seed N] [--rate HZ] [--count N] [--qos-class stream|state|command]
+            [--wait-subscribers N]         deterministic sample of any known type
+  record --out FILE.mcap [TOPICS...] [--duration S] [--count N] [--discover S]
+                                           MCAP with CDR payloads and ros2idl schemas
+  export FILE.mcap --csv DIR               one CSV per topic, columns named by IDL field paths
+  types                                    every known type (ROS name, DDS name)
+common: --config FILE reads the daemon YAML's dds: section (domain_id, qos_file, topic_prefix)
+)";
+
+/// Minimal argument scanner: positional words and --options with a fixed number of values.
+class Args {
+ public:
+  Args(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) words_.emplace_back(argv[i]);
+  }
+  std::optional<std::vector<std::string>> option(const std::string& name, std::size_t n) {
+    for (std::size_t i = 0; i < words_.size(); ++i) {
+      if (words_[i] != name) continue;
+      if (i + n >= words_.size()) throw UsageError(name + " needs " + std::to_string(n) + " value(s)");
+      std::vector<std::string> v(words_.begin() + static_cast<long>(i) + 1, words_.begin() + static_cast<long>(i + n) + 1);
+      words_.erase(words_.begin() + static_cast<long>(i), words_.begin() + static_cast<long>(i + n) + 1);
+      return v;
+    }
+    return std::nullopt;
+  }
+  bool flag(const std::string& name) { return option(name, 0).has_value(); }
+  std::string text(const std::string& name, const std::string& fallback) {
+    auto v = option(name, 1);
+    return v ? (*v)[0] : fallback;
+  }
+  double number(const std::string& name, double fallback, double lo, double hi) {
+    auto v = option(name, 1);
+    if (!v) return fallback;
+    return parse_number(name, (*v)[0], lo, hi);
+  }
+  static double parse_number(const std::string& name, const std::string& s, double lo, double hi) {
+    std::size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(s, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != s.size() || !std::isfinite(d)) throw UsageError(name + ": '" + s + "' is not a number");
+    if (d < lo || d > hi) throw UsageError(name + ": " + s + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
+    return d;
+  }
+  static std::string fmt(double d) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", d);
+    return b;
+  }
+  /// Remaining words; an unknown --option is an error.
+  std::vector<std::string> rest() const {
+    for (const auto& w : words_) {
+      if (w.rfind("--", 0) == 0) throw UsageError("unknown option " + w);
+    }
+    return words_;
+  }
+  std::string pop_front(const char* what) {
+    for (std::size_t i = 0; i < words_.size(); ++i) {
+      if (words_[i].rfind("--", 0) != 0) {
+        std::string w = words_[i];
+        words_.erase(words_.begin() + static_cast<long>(i));
+        return w;
+      }
+    }
+    throw UsageError(std::string("missing ") + what);
+  }
+
+ private:
+  std::vector<std::string> words_;
+};
+
+struct Context {
+  DdsConfig cfg = DdsConfig::defaults();
+  Discovery discovery;
+  std::unique_ptr<Participant> participant;
+  void start() { participant = std::make_unique<Participant>(cfg.domain_id, cfg.qos_file, &discovery); }
+};
+
+std::string known_topics_text(const Discovery& d) {
+  std::string s;
+  for (const auto& t : d.topics()) {
+    if (t.publishers == 0) continue;
+    s += s.empty() ? "" : ", ";
+    s += t.topic;
+  }
+  return s.empty() ? "(none)" : s;
+}
+
+/// Finds the type of `topic`: from a discovered writer (waiting up to timeout_s), checked
+/// against --type when both are known.
+const TypeInfo& resolve_type(Context& c, const std::string& topic, const std::string& type_arg, double timeout_s,
+                             TopicSummary& summary) {
+  const TypeInfo* wanted = nullptr;
+  if (!type_arg.empty()) {
+    wanted = find_type_by_ros_name(type_arg);
+    if (!wanted) wanted = find_type_by_dds_name(type_arg);
+    if (!wanted) throw UsageError("unknown type " + type_arg + " (lfc-topic types lists the known ones)");
+  }
+  const bool seen = c.discovery.wait_for_writer(topic, timeout_s) && c.discovery.find(topic, summary);
+  if (!seen) {
+    if (wanted) {
+      summary = TopicSummary{};
+      summary.topic = topic;
+      return *wanted;
+    }
+    throw ToolError("unknown topic " + topic + ": no publisher on domain " + std::to_string(c.cfg.domain_id) +
+                    " within " + Args::fmt(timeout_s) + " s (publishers seen: " + known_topics_text(c.discovery) +
+                    "); give --type to wait for one anyway");
+  }
+  if (summary.types.size() > 1) {
+    std::string all;
+    for (const auto& t : summary.types) all += (all.empty() ? "" : ", ") + t;
+    throw ToolError("type mismatch on " + topic + ": endpoints use several types: " + all);
+  }
+  const TypeInfo* found = find_type_by_dds_name(summary.types.front());
+  if (!found) {
+    throw ToolError("topic " + topic + " has type " + summary.types.front() +
+                    ", which lfc-topic does not know (lfc-topic types lists the known ones)");
+  }
+  if (wanted && wanted != found) {
+    throw ToolError("type mismatch on " + topic + ": publishers use " + found->dds_name + ", --type asked for " +
+                    wanted->dds_name);
+  }
+  return *found;
+}
+
+/// A reader QoS that matches what the topic's writers offer (like ros2 topic echo does).
+fdds::DataReaderQos adapted_reader_qos(const Participant& p, const TopicSummary& s) {
+  fdds::DataReaderQos q = p.reader_qos(QosClass::Stream);
+  if (s.any_reliable_writer) q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  if (s.any_transient_local_writer) q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 100;
+  return q;
+}
+
+void check_qos(const MatchStatus& st, const std::string& topic) {
+  if (st.incompatible_count.load() > 0) {
+    throw ToolError(std::string("QoS incompatibility on ") + topic + ": policy " +
+                    qos_policy_name(st.last_incompatible_policy.load()) +
+                    " of a remote endpoint does not match this one's (see config/qos/lfc_qos.xml)");
+  }
+}
+
+/// One untyped reader plus a WaitSet, for echo/hz/record.
+struct GenericReader {
+  const TypeInfo& type;
+  ReaderBase reader;
+  OwnedSample sample;
+  fdds::SampleInfo info;
+  GenericReader(Participant& p, const std::string& topic, const TypeInfo& t, const fdds::DataReaderQos& q)
+      : type(t), reader(p, topic, t.make_type(), QosClass::Stream, &q), sample(t) {
+    reader.get()->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+  }
+};
+
+bool wait_any(fdds::WaitSet& ws, double timeout_s) {
+  fdds::ConditionSeq active;
+  const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
+  const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000));
+  return ws.wait(active, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
+// --- commands ----------------------------------------------------------------------------------
+
+int cmd_types() {
+  for (const auto& t : all_types()) std::printf("%-40s %s\n", t.ros_name.c_str(), t.dds_name.c_str());
+  return kOk;
+}
+
+int cmd_list(Context& c, Args& a) {
+  const double duration = a.number("--duration", 2.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+  while (!g_stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto topics = c.discovery.topics();
+  std::printf("%-36s %-44s %4s %4s  %s\n", "TOPIC", "TYPE", "PUBS", "SUBS", "NOTE");
+  for (const auto& t : topics) {
+    std::string type = t.types.empty() ? "?" : t.types.front();
+    std::string note;
+    if (t.types.size() > 1) {
+      note = "TYPE MISMATCH:";
+      for (const auto& x : t.types) note += " " + x;
+    } else if (!find_type_by_dds_name(type)) {
+      note = "type not known to lfc-topic";
+    }
+    std::printf("%-36s %-44s %4d %4d  %s\n", t.topic.c_str(), type.c_str(), t.publishers, t.subscribers, note.c_str());
+  }
+  for (const auto& t : c.discovery.inconsistent_topics()) std::printf("inconsistent topic: %s\n", t.c_str());
+  return kOk;
+}
+
+int cmd_echo(Context& c, Args& a) {
+  const std::string topic = a.pop_front("TOPIC");
+  const bool json = a.flag("--json");
+  const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
+  const std::string type_arg = a.text("--type", "");
+  const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  TopicSummary s;
+  const TypeInfo& t = resolve_type(c, topic, type_arg, timeout, s);
+  GenericReader r(*c.participant, topic, t, adapted_reader_qos(*c.participant, s));
+  fdds::WaitSet ws;
+  ws.attach_condition(r.reader.get()->get_statuscondition());
+  long n = 0;
+  while (!g_stop && (count == 0 || n < count)) {
+    check_qos(r.reader.status(), topic);
+    if (!wait_any(ws, 0.2)) continue;
+    while ((count == 0 || n < count) && r.reader.take_untyped(r.sample.get(), r.info)) {
+      std::printf("%s\n", r.sample.text(json ? TextStyle::Json : TextStyle::Plain).c_str());
+      std::fflush(stdout);
+      ++n;
+    }
+  }
+  return n > 0 ? kOk : kFailed;
+}
+
+int cmd_hz(Context& c, Args& a) {
+  const std::string topic = a.pop_front("TOPIC");
+  const double duration = a.number("--duration", 0, 0, 1e9);
+  const double window = a.number("--window", 2.0, 0.1, 60);
+  const std::string type_arg = a.text("--type", "");
+  const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  TopicSummary s;
+  const TypeInfo& t = resolve_type(c, topic, type_arg, timeout, s);
+  GenericReader r(*c.participant, topic, t, adapted_reader_qos(*c.participant, s));
+  fdds::WaitSet ws;
+  ws.attach_condition(r.reader.get()->get_statuscondition());
+  lfc::dds::RateMonitor rate(1e-3, 1e6, window);
+  const std::int64_t start = lfc::mono_now_ns();
+  std::int64_t next_print = start + 1'000'000'000;
+  std::uint64_t total = 0;
+  while (!g_stop) {
+    check_qos(r.reader.status(), topic);
+    const std::int64_t now = lfc::mono_now_ns();
+    if (duration > 0 && static_cast<double>(now - start) * 1e-9 >= duration) break;
+    if (wait_any(ws, 0.05)) {
+      while (r.reader.take_untyped(r.sample.get(), r.info)) {
+        rate.record(lfc::mono_now_ns());
+        ++total;
+      }
+    }
+    if (lfc::mono_now_ns() >= next_print) {
+      next_print += 1'000'000'000;
+      const auto st = rate.stats(lfc::mono_now_ns());
+      std::printf("%s: rate %.3f Hz  min %.3f ms  max %.3f ms  jitter %.3f ms  window %zu  total %llu\n",
+                  topic.c_str(), st.rate_hz, st.min_interval_s * 1e3, st.max_interval_s * 1e3, st.jitter_s * 1e3,
+                  st.samples, static_cast<unsigned long long>(total));
+      std::fflush(stdout);
+    }
+  }
+  return total > 0 ? kOk : kFailed;
+}
+
+QosClass qos_for_topic(const Context& c, const std::string& topic, const std::string& explicit_class) {
+  if (explicit_class == "stream") return QosClass::Stream;
+  if (explicit_class == "state") return QosClass::State;
+  if (explicit_class == "command") return QosClass::Command;
+  if (!explicit_class.empty()) throw UsageError("--qos-class must be stream, state or command");
+  for (const auto& spec : daemon_topics(c.cfg.topics)) {
+    if (spec.name == topic) return spec.qos;
+  }
+  return QosClass::Stream;
+}
+
+void sleep_until_ns(std::int64_t t) {
+  const std::int64_t now = lfc::mono_now_ns();
+  if (t > now) std::this_thread::sleep_for(std::chrono::nanoseconds(t - now));
+}
+
+int pub_pose(Context& c, Args& a, const std::string& topic, const std::vector<std::string>& xyz) {
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i) p[i] = Args::parse_number("--pose", xyz[static_cast<std::size_t>(i)], -1e4, 1e4);
+  const double yaw = a.number("--yaw-deg", 0, -360, 360) * M_PI / 180.0;
+  const double rate = a.number("--rate", 100, 0.1, 10000);
+  const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
+  const std::string frame = a.text("--frame-id", c.cfg.world_frame_id);
+  a.rest();
+  c.start();
+  Writer<geometry_msgs::msg::PoseStampedPubSubType> w(*c.participant, topic, qos_for_topic(c, topic, ""));
+  geometry_msgs::msg::PoseStamped m;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  std::int64_t next = lfc::mono_now_ns();
+  for (long i = 0; !g_stop && (count == 0 || i < count); ++i) {
+    to_msg(p, q, lfc::realtime_now_ns(), frame, m);
+    w.write(m);
+    next += period_ns;
+    sleep_until_ns(next);
+  }
+  return kOk;
+}
+
+int pub_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text) {
+  CommandRequest r;
+  r.kind = command_kind_from_string(kind_text);
+  if (r.kind == CommandKind::Unknown) {
+    // A number sends that raw kind (to test the daemon's rejection of unknown kinds).
+    r.raw_kind = static_cast<std::uint8_t>(Args::parse_number("--command", kind_text, 0, 255));
+  } else {
+    r.raw_kind = static_cast<std::uint8_t>(r.kind);
+  }
+  r.altitude_m = a.number("--altitude", 1.0, -1e6, 1e6);
+  r.trajectory.assign(a.text("--trajectory", ""));
+  if (auto t = a.option("--target", 3)) {
+    for (int i = 0; i < 3; ++i) r.target_W_m[i] = Args::parse_number("--target", (*t)[static_cast<std::size_t>(i)], -1e6, 1e6);
+  }
+  r.speed_mps = a.number("--speed", 0.5, -1e6, 1e6);
+  r.duration_s = a.number("--duration", 0, -1e6, 1e6);
+  r.request_id = static_cast<std::uint32_t>(a.number("--request-id", static_cast<double>(lfc::mono_now_ns() % 1000000000), 0, 4294967295.0));
+  const double ack_timeout = a.number("--ack-timeout", 3.0, 0, 3600);
+  const double match_timeout = a.number("--timeout", 3.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  const std::string ack_topic = c.cfg.topics.command_ack;
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(*c.participant, ack_topic, QosClass::Command);
+  Writer<lfc_msgs::msg::CommandPubSubType> w(*c.participant, topic, QosClass::Command);
+  if (!w.wait_for_readers(1, static_cast<int>(match_timeout * 1000))) {
+    check_qos(w.status(), topic);
+    throw ToolError("no subscriber on " + topic + " (domain " + std::to_string(c.cfg.domain_id) + ") within " +
+                    Args::fmt(match_timeout) + " s: is the daemon running?");
+  }
+  lfc_msgs::msg::Command m;
+  to_msg(r, m);
+  if (!w.write(m)) throw ToolError("writing the command on " + topic + " failed");
+  std::printf("sent %s (kind %u) request_id %u on %s\n", std::string(to_string(r.kind)).c_str(),
+              static_cast<unsigned>(r.raw_kind), r.request_id, topic.c_str());
+  if (ack_timeout <= 0) return kOk;
+  const std::int64_t until = lfc::mono_now_ns() + static_cast<std::int64_t>(ack_timeout * 1e9);
+  lfc_msgs::msg::CommandAck ack;
+  fdds::SampleInfo info;
+  while (!g_stop && lfc::mono_now_ns() < until) {
+    while (acks.take(ack, info)) {
+      if (ack.request_id() != r.request_id) continue;
+      std::printf("ack request_id %u: %s%s%s\n", ack.request_id(), ack.accepted() ? "accepted" : "rejected",
+                  ack.accepted() ? "" : ": ", ack.reason().c_str());
+      return ack.accepted() ? kOk : kFailed;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::fprintf(stderr, "lfc-topic: no CommandAck for request_id %u on %s within %s s\n", r.request_id,
+               ack_topic.c_str(), Args::fmt(ack_timeout).c_str());
+  return kFailed;
+}
+
+int pub_example(Context& c, Args& a, const std::string& topic) {
+  const std::string type_arg = a.text("--type", "");
+  const TypeInfo* t = find_type_by_ros_name(type_arg);
+  if (!t) t = find_type_by_dds_name(type_arg);
+  if (!t) throw UsageError("--example needs --type with a known type, got '" + type_arg + "'");
+  const auto seed = static_cast<std::uint32_t>(a.number("--seed", 1, 0, 1e6));
+  const double rate = a.number("--rate", 10, 0.1, 10000);
+  const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
+  const auto subs = static_cast<int>(a.number("--wait-subscribers", 0, 0, 100));
+  const double timeout = a.number("--timeout", 10, 0.1, 3600);
+  const QosClass qc = qos_for_topic(c, topic, a.text("--qos-class", ""));
+  a.rest();
+  c.start();
+  WriterBase w(*c.participant, topic, t->make_type(), qc);
+  if (subs > 0 && !w.wait_for_readers(subs, static_cast<int>(timeout * 1000))) {
+    check_qos(w.status(), topic);
+    throw ToolError("fewer than " + std::to_string(subs) + " subscribers on " + topic + " within " + Args::fmt(timeout) + " s");
+  }
+  OwnedSample s(*t);
+  t->fill_example(s.get(), seed);
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  std::int64_t next = lfc::mono_now_ns();
+  for (long i = 0; !g_stop && (count == 0 || i < count); ++i) {
+    check_qos(w.status(), topic);
+    w.write_untyped(s.get());
+    next += period_ns;
+    sleep_until_ns(next);
+  }
+  // Let a reliable writer deliver before the process goes away.
+  if (qc != QosClass::Stream) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return kOk;
+}
+
+int cmd_pub(Context& c, Args& a) {
+  const std::string topic = a.pop_front("TOPIC");
+  if (topic.rfind("rt/", 0) != 0) std::fprintf(stderr, "lfc-topic: note: %s has no rt/ prefix; ROS 2 nodes will not see it\n", topic.c_str());
+  if (auto pose = a.option("--pose", 3)) return pub_pose(c, a, topic, *pose);
+  if (auto cmd = a.option("--command", 1)) return pub_command(c, a, topic, (*cmd)[0]);
+  if (a.flag("--example")) return pub_example(c, a, topic);
+  throw UsageError("pub needs --pose X Y Z, --command KIND or --type T --example");
+}
+
+std::string sanitize(const std::string& topic) {
+  std::string s;
+  for (const char ch : topic) s += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-') ? ch : '_';
+  return s;
+}
+
+int cmd_record(Context& c, Args& a) {
+  const std::string out = a.text("--out", "");
+  if (out.empty()) throw UsageError("record needs --out FILE.mcap");
+  const double duration = a.number("--duration", 0, 0, 1e9);
+  const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
+  const double discover = a.number("--discover", 2.0, 0.1, 3600);
+  std::vector<std::string> topics = a.rest();
+  c.start();
+  if (topics.empty()) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discover);
+    while (!g_stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& t : c.discovery.topics()) {
+      if (t.publishers > 0 && t.types.size() == 1 && find_type_by_dds_name(t.types.front())) topics.push_back(t.topic);
+    }
+    if (topics.empty()) throw ToolError("no topic with a known type has a publisher on domain " + std::to_string(c.cfg.domain_id));
+  }
+  McapWriter mcap(out);
+  std::vector<std::unique_ptr<GenericReader>> readers;
+  std::vector<std::uint16_t> channel_of;
+  std::map<std::string, std::uint16_t> schema_ids;
+  fdds::WaitSet ws;
+  for (const auto& topic : topics) {
+    TopicSummary s;
+    const TypeInfo& t = resolve_type(c, topic, "", discover, s);
+    auto it = schema_ids.find(t.ros_name);
+    if (it == schema_ids.end()) it = schema_ids.emplace(t.ros_name, mcap.add_schema(t.ros_name, "ros2idl", ros2idl_schema(t))).first;
+    channel_of.push_back(mcap.add_channel(it->second, topic, "cdr"));
+    readers.push_back(std::make_unique<GenericReader>(*c.participant, topic, t, adapted_reader_qos(*c.participant, s)));
+    ws.attach_condition(readers.back()->reader.get()->get_statuscondition());
+    std::fprintf(stderr, "recording %s (%s)\n", topic.c_str(), t.ros_name.c_str());
+  }
+  const std::int64_t start = lfc::mono_now_ns();
+  long n = 0;
+  std::vector<std::uint32_t> seq(readers.size(), 0);
+  std::vector<std::uint8_t> bytes;
+  while (!g_stop && (count == 0 || n < count)) {
+    if (duration > 0 && static_cast<double>(lfc::mono_now_ns() - start) * 1e-9 >= duration) break;
+    for (std::size_t i = 0; i < readers.size(); ++i) check_qos(readers[i]->reader.status(), readers[i]->reader.topic_name());
+    if (!wait_any(ws, 0.05)) continue;
+    for (std::size_t i = 0; i < readers.size(); ++i) {
+      GenericReader& r = *readers[i];
+      while ((count == 0 || n < count) && r.reader.take_untyped(r.sample.get(), r.info)) {
+        if (!r.sample.serialize(bytes)) continue;
+        const auto log_time = static_cast<std::uint64_t>(lfc::realtime_now_ns());
+        const auto pub_time = static_cast<std::uint64_t>(r.info.source_timestamp.to_ns());
+        mcap.write_message(channel_of[i], ++seq[i], log_time, pub_time, bytes.data(), bytes.size());
+        ++n;
+      }
+    }
+  }
+  mcap.close();
+  std::fprintf(stderr, "recorded %ld messages on %zu topics to %s\n", n, readers.size(), out.c_str());
+  return n > 0 ? kOk : kFailed;
+}
+
+int cmd_export(Args& a) {
+  const std::string file = a.pop_front("FILE.mcap");
+  const std::string dir = a.text("--csv", "");
+  if (dir.empty()) throw UsageError("export needs --csv DIR");
+  a.rest();
+  const McapFile f = read_mcap(file);
+  fs::create_directories(dir);
+  int written = 0;
+  for (const auto& [id, ch] : f.channels) {
+    const auto sc = f.schemas.find(ch.schema_id);
+    const TypeInfo* t = sc == f.schemas.end() ? nullptr : find_type_by_ros_name(sc->second.name);
+    if (!t || ch.message_encoding != "cdr") {
+      std::fprintf(stderr, "lfc-topic: skipping %s: schema %s / encoding %s not known\n", ch.topic.c_str(),
+                   sc == f.schemas.end() ? "(none)" : sc->second.name.c_str(), ch.message_encoding.c_str());
+      continue;
+    }
+    OwnedSample s(*t);
+    std::vector<std::string> columns;
+    std::set<std::string> seen;
+    std::vector<std::pair<std::uint64_t, std::map<std::string, std::string>>> rows;
+    std::uint64_t bad = 0;
+    for (const auto& m : f.messages) {
+      if (m.channel_id != id) continue;
+      if (!s.deserialize(m.data.data(), m.data.size())) {
+        ++bad;
+        continue;
+      }
+      std::vector<std::pair<std::string, std::string>> kv;
+      t->flatten(s.get(), kv);
+      std::map<std::string, std::string> row;
+      for (auto& [k, v] : kv) {
+        if (seen.insert(k).second) columns.push_back(k);
+        row[k] = v;
+      }
+      rows.emplace_back(m.log_time_ns, std::move(row));
+    }
+    const fs::path path = fs::path(dir) / (sanitize(ch.topic) + ".csv");
+    std::ofstream csv(path);
+    if (!csv) throw std::runtime_error(path.string() + ": cannot write");
+    csv << "log_time_ns";
+    for (const auto& col : columns) csv << ',' << col;
+    csv << '\n';
+    for (const auto& [t_ns, row] : rows) {
+      csv << t_ns;
+      for (const auto& col : columns) {
+        const auto it = row.find(col);
+        csv << ',' << (it == row.end() ? std::string() : it->second);
+      }
+      csv << '\n';
+    }
+    std::fprintf(stderr, "%s: %zu rows%s -> %s\n", ch.topic.c_str(), rows.size(),
+                 bad ? (" (" + std::to_string(bad) + " undecodable skipped)").c_str() : "", path.string().c_str());
+    ++written;
+  }
+  return written > 0 ? kOk : kFailed;
+}
+
+int run(int argc, char** argv) {
+  Args a(argc, argv);
+  if (argc < 2 || a.flag("--help") || a.flag("-h")) {
+    std::fputs(kUsageText, argc < 2 ? stderr : stdout);
+    return argc < 2 ? kUsage : kOk;
+  }
+  Context c;
+  if (auto cfg = a.option("--config", 1)) {
+    const auto root = lfc::config::Section::load_file((*cfg)[0]);
+    if (!root.has("dds")) throw lfc::config::ConfigError((*cfg)[0] + ": no dds: section");
+    c.cfg = DdsConfig::from_section(root.section("dds"));
+  }
+  if (auto d = a.option("--domain", 1)) c.cfg.domain_id = static_cast<int>(Args::parse_number("--domain", (*d)[0], 0, 232));
+  if (auto q = a.option("--qos", 1)) c.cfg.qos_file = (*q)[0];
+  const std::string cmd = a.pop_front("COMMAND");
+  if (cmd == "list") return cmd_list(c, a);
+  if (cmd == "echo") return cmd_echo(c, a);
+  if (cmd == "hz") return cmd_hz(c, a);
+  if (cmd == "pub") return cmd_pub(c, a);
+  if (cmd == "record") return cmd_record(c, a);
+  if (cmd == "export") return cmd_export(a);
+  if (cmd == "types") return cmd_types();
+  throw UsageError("unknown command " + cmd);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lfc-topic: %s\n%s", e.what(), kUsageText);
+    return kUsage;
+  } catch (const lfc::config::ConfigError& e) {
+    std::fprintf(stderr, "lfc-topic: %s\n", e.what());
+    return kUsage;
+  } catch (const ToolError& e) {
+    std::fprintf(stderr, "lfc-topic: %s\n", e.what());
+    return kDds;
+  } catch (const DdsError& e) {
+    std::fprintf(stderr, "lfc-topic: %s\n", e.what());
+    return kDds;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lfc-topic: %s\n", e.what());
+    return kFailed;
+  }
+}
