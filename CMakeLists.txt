@@ -31,7 +31,10 @@ enable_testing()
 # Components, in dependency order. A developer working on a few components can configure with
 # -DLFC_COMPONENTS="common;model" to build only those (and must list their dependencies).
 set(LFC_ALL_COMPONENTS common model control guidance scenario rt can dds flight lfcd sim bench)
-set(LFC_COMPONENTS "${LFC_ALL_COMPONENTS}" CACHE STRING "Components to build")
+set(LFC_COMPONENTS "all" CACHE STRING "Components to build ('all' or a list)")
+if(LFC_COMPONENTS STREQUAL "all")
+  set(LFC_COMPONENTS ${LFC_ALL_COMPONENTS})
+endif()
 
 foreach(component IN LISTS LFC_ALL_COMPONENTS)
   if(component IN_LIST LFC_COMPONENTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/CMakeLists.txt)
