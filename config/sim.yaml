@@ -1,0 +1,41 @@
+# lfc-sim: the simulated vehicle and mocap system on the other side of DDS and SocketCAN.
+# Units are in the key names (s, ms, Hz, m, rad). Unknown keys are errors.
+
+# The scenario (config/sim-scenarios/<name>.yaml or a path) gives the vehicle
+# (config/vehicles), the gains of the flight controller's onboard attitude loop (its
+# `attitude:` gains), the obstacles and the start point (x, y; the vehicle starts on the ground).
+scenario: experiment_arc
+ground_z_m: 0.0            # m, height of the floor in the mocap frame
+physics_rate_hz: 400       # Hz, plant (RK4) and onboard attitude loop
+obstacles_rate_hz: 10      # Hz, ObstacleArray publication
+trajectory_rate_hz: 50     # Hz, rows of DIR/sim_trajectory.csv (the truth)
+
+mocap:
+  rate_hz: 100             # Hz, PoseStamped publication (Vicon in the paper: 100 Hz)
+  latency_ms: 5            # ms, capture to publication (camera + processing, vendor: 1-7 ms)
+  noise_pos_m: 0.0005      # m, std dev per axis (the paper's Vicon: 0.1 mm)
+  noise_rot_rad: 0.001     # rad, std dev per axis
+  dropout_probability: 0   # 0..1, each sample lost independently
+  seed: 1                  # noise generator seed (runs are repeatable)
+
+can:
+  interface: vcan0
+  fc_node_id: 10                 # flight controller: ahrs.Solution, onboard attitude loop
+  esc_node_ids: [20, 21, 22, 23] # ESC i reports esc_index i and runs RawCommand entry i
+  ahrs_rate_hz: 200              # Hz, ahrs.Solution (>= 200 Hz)
+  esc_status_rate_hz: 10         # Hz, esc.Status per ESC (Sapog: 10 Hz while running)
+  esc_timeout_ms: 200            # ms, an ESC stops its motor without a fresh RawCommand (AP_Periph)
+  setpoint_timeout_ms: 200       # ms, the FC stops the motors without a fresh AttitudeSetpoint
+
+# Same schema as lfcd's dds section (lfc/dds/config.hpp): both must agree on domain and topics.
+dds:
+  domain_id: 0
+  topic_prefix: rt/lfc
+  mocap:
+    topic: rt/vrpn_mocap/lfc1/pose
+
+# Scheduled faults (also typed on lfc-sim's stdin at run time, see lfc-sim --help):
+#   {kind: mocap_dropout | mocap_latency | mocap_nan | mocap_jump | silent_node | failed_esc,
+#    start_s: s, duration_s: s (0 = to the end), from: start | takeoff,
+#    node_id: (silent_node), esc_index: 0..3 (failed_esc), latency_ms: (mocap_latency), jump_m: (mocap_jump)}
+faults: []

@@ -1,0 +1,83 @@
+#pragma once
+// lfc::sim::SimConfig: config/sim.yaml, the simulated vehicle, mocap system and bus.
+// config/sim.yaml documents each key with its unit. Loading is start-up code: it allocates
+// and throws lfc::config::ConfigError "file:line: key: reason"; lfc-sim exits with status 2.
+
+#include "lfc/common/config.hpp"
+#include "lfc/dds/config.hpp"
+#include "lfc/scenario/scenario.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lfc::sim {
+
+enum class FaultKind : std::uint8_t {
+  kMocapDropout,  ///< no mocap samples published
+  kMocapLatency,  ///< extra latency_ms added to every sample
+  kMocapNan,      ///< samples carry NaN positions
+  kMocapJump,     ///< samples jump by jump_m along x
+  kSilentNode,    ///< node_id stops transmitting (it still acts on what it receives)
+  kFailedEsc,     ///< ESC esc_index stops its motor and counts errors
+};
+const char* to_string(FaultKind k) noexcept;
+/// "mocap_dropout", ... -> kind; false when unknown.
+bool fault_kind_from_string(const std::string& s, FaultKind& out) noexcept;
+
+struct Fault {
+  FaultKind kind = FaultKind::kMocapDropout;
+  double start_s = 0.0;      ///< from the reference event (see from_takeoff)
+  double duration_s = 0.0;   ///< 0 = until the end
+  bool from_takeoff = false; ///< start_s counts from the first lift-off instead of the start
+  std::uint8_t node_id = 0;  ///< kSilentNode
+  std::uint8_t esc_index = 0;  ///< kFailedEsc
+  double latency_ms = 0.0;   ///< kMocapLatency
+  double jump_m = 0.0;       ///< kMocapJump
+};
+
+struct MocapSimConfig {
+  double rate_hz = 100.0;
+  double latency_ms = 5.0;        ///< capture to publication
+  double noise_pos_m = 0.0005;    ///< std dev per axis
+  double noise_rot_rad = 0.001;   ///< std dev per axis (small rotation)
+  double dropout_probability = 0.0;  ///< each sample independently
+  std::uint32_t seed = 1;
+};
+
+struct CanSimConfig {
+  std::string interface = "vcan0";
+  std::uint8_t fc_node_id = 10;
+  std::vector<std::uint8_t> esc_node_ids{20, 21, 22, 23};
+  double ahrs_rate_hz = 200.0;
+  double esc_status_rate_hz = 10.0;
+  double esc_timeout_ms = 200.0;
+  double setpoint_timeout_ms = 200.0;
+};
+
+struct SimConfig {
+  std::string file;
+  scenario::Scenario scenario;     ///< vehicle, gains (onboard attitude loop), obstacles, start
+  double ground_z_m = 0.0;
+  double physics_rate_hz = 400.0;
+  double obstacles_rate_hz = 10.0;
+  double trajectory_rate_hz = 50.0;
+  MocapSimConfig mocap;
+  CanSimConfig can;
+  dds::DdsConfig dds;
+  std::vector<Fault> faults;
+
+  static SimConfig load(const std::string& path);
+  static SimConfig from_section(const config::Section& root);
+};
+
+/// One fault from a mapping {kind, start_s, duration_s, from, node_id, esc_index, latency_ms,
+/// jump_m}. Throws ConfigError.
+Fault fault_from_section(const config::Section& s);
+/// One fault from a command line "kind [args]" (stdin of lfc-sim), starting now:
+///   mocap_dropout [duration_s] | mocap_latency <ms> [duration_s] | mocap_nan [duration_s]
+///   mocap_jump <m> [duration_s] | silent_node <id> [duration_s] | failed_esc <index> [duration_s]
+/// Returns "" on success, else the reason. Not RT-safe.
+std::string fault_from_command(const std::string& line, Fault& out);
+
+}  // namespace lfc::sim

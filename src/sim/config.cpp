@@ -1,0 +1,150 @@
+#include "lfc/sim/config.hpp"
+
+#include <sstream>
+
+namespace lfc::sim {
+
+namespace {
+
+using config::Range;
+using config::Section;
+
+struct KindName {
+  FaultKind kind;
+  const char* name;
+};
+constexpr KindName kKinds[] = {
+    {FaultKind::kMocapDropout, "mocap_dropout"}, {FaultKind::kMocapLatency, "mocap_latency"},
+    {FaultKind::kMocapNan, "mocap_nan"},         {FaultKind::kMocapJump, "mocap_jump"},
+    {FaultKind::kSilentNode, "silent_node"},     {FaultKind::kFailedEsc, "failed_esc"},
+};
+
+std::vector<std::string> kind_names() {
+  std::vector<std::string> out;
+  for (const auto& k : kKinds) out.emplace_back(k.name);
+  return out;
+}
+
+std::uint8_t node_id(const Section& s, const std::string& key, std::int64_t fallback) {
+  return static_cast<std::uint8_t>(s.integer(key, fallback, Range{1, 127}));
+}
+
+}  // namespace
+
+const char* to_string(FaultKind k) noexcept {
+  for (const auto& e : kKinds) {
+    if (e.kind == k) return e.name;
+  }
+  return "?";
+}
+
+bool fault_kind_from_string(const std::string& s, FaultKind& out) noexcept {
+  for (const auto& e : kKinds) {
+    if (s == e.name) {
+      out = e.kind;
+      return true;
+    }
+  }
+  return false;
+}
+
+Fault fault_from_section(const Section& s) {
+  Fault f;
+  fault_kind_from_string(s.choice("kind", kind_names()), f.kind);
+  f.start_s = s.number("start_s", 0.0, Range{0, 86400});
+  f.duration_s = s.number("duration_s", 0.0, Range{0, 86400});
+  f.from_takeoff = s.choice("from", "start", {"start", "takeoff"}) == "takeoff";
+  switch (f.kind) {
+    case FaultKind::kSilentNode: f.node_id = node_id(s, "node_id", 0); break;
+    case FaultKind::kFailedEsc: f.esc_index = static_cast<std::uint8_t>(s.integer("esc_index", Range{0, 3})); break;
+    case FaultKind::kMocapLatency: f.latency_ms = s.number("latency_ms", Range{0, 2000}); break;
+    case FaultKind::kMocapJump: f.jump_m = s.number("jump_m", Range{-100, 100}); break;
+    default: break;
+  }
+  s.finish();
+  return f;
+}
+
+std::string fault_from_command(const std::string& line, Fault& out) {
+  std::istringstream in(line);
+  std::string word;
+  in >> word;
+  Fault f;
+  if (!fault_kind_from_string(word, f.kind)) return "unknown fault '" + word + "'";
+  double arg = 0.0;
+  const bool needs_arg = f.kind == FaultKind::kMocapLatency || f.kind == FaultKind::kMocapJump ||
+                         f.kind == FaultKind::kSilentNode || f.kind == FaultKind::kFailedEsc;
+  if (needs_arg && !(in >> arg)) return word + ": missing argument";
+  switch (f.kind) {
+    case FaultKind::kSilentNode:
+      if (arg < 1 || arg > 127) return word + ": node ID must be 1..127";
+      f.node_id = static_cast<std::uint8_t>(arg);
+      break;
+    case FaultKind::kFailedEsc:
+      if (arg < 0 || arg > 3) return word + ": ESC index must be 0..3";
+      f.esc_index = static_cast<std::uint8_t>(arg);
+      break;
+    case FaultKind::kMocapLatency:
+      if (arg < 0 || arg > 2000) return word + ": latency must be 0..2000 ms";
+      f.latency_ms = arg;
+      break;
+    case FaultKind::kMocapJump: f.jump_m = arg; break;
+    default: break;
+  }
+  double duration = 0.0;
+  if (in >> duration) {
+    if (duration < 0) return word + ": duration must be >= 0";
+    f.duration_s = duration;
+  }
+  std::string extra;
+  if (in >> extra) return word + ": unexpected '" + extra + "'";
+  out = f;
+  return "";
+}
+
+SimConfig SimConfig::from_section(const Section& root) {
+  SimConfig c;
+  c.file = root.file();
+  const std::string scenario_path =
+      config::resolve_named_file(root.text("scenario"), std::string(LFC_SOURCE_DIR) + "/config/sim-scenarios",
+                                 root.file(), "scenario");
+  c.scenario = scenario::Scenario::load(scenario_path);
+  c.ground_z_m = root.number("ground_z_m", 0.0, Range{-10, 10});
+  c.physics_rate_hz = root.number("physics_rate_hz", c.physics_rate_hz, Range{100, 2000});
+  c.obstacles_rate_hz = root.number("obstacles_rate_hz", c.obstacles_rate_hz, Range{0.1, 100});
+  c.trajectory_rate_hz = root.number("trajectory_rate_hz", c.trajectory_rate_hz, Range{1, 500});
+  if (root.has("mocap")) {
+    const Section m = root.section("mocap");
+    c.mocap.rate_hz = m.number("rate_hz", c.mocap.rate_hz, Range{1, 1000});
+    c.mocap.latency_ms = m.number("latency_ms", c.mocap.latency_ms, Range{0, 2000});
+    c.mocap.noise_pos_m = m.number("noise_pos_m", c.mocap.noise_pos_m, Range{0, 1});
+    c.mocap.noise_rot_rad = m.number("noise_rot_rad", c.mocap.noise_rot_rad, Range{0, 1});
+    c.mocap.dropout_probability = m.number("dropout_probability", c.mocap.dropout_probability, Range{0, 1});
+    c.mocap.seed = static_cast<std::uint32_t>(m.integer("seed", c.mocap.seed, Range{0, 4294967295.0}));
+    m.finish();
+  }
+  if (root.has("can")) {
+    const Section s = root.section("can");
+    c.can.interface = s.text("interface", c.can.interface);
+    c.can.fc_node_id = node_id(s, "fc_node_id", c.can.fc_node_id);
+    if (s.has("esc_node_ids")) {
+      const auto ids = s.number_list("esc_node_ids", 4, Range{1, 127});
+      for (std::size_t i = 0; i < 4; ++i) c.can.esc_node_ids[i] = static_cast<std::uint8_t>(ids[i]);
+    }
+    c.can.ahrs_rate_hz = s.number("ahrs_rate_hz", c.can.ahrs_rate_hz, Range{1, 1000});
+    c.can.esc_status_rate_hz = s.number("esc_status_rate_hz", c.can.esc_status_rate_hz, Range{0.1, 100});
+    c.can.esc_timeout_ms = s.number("esc_timeout_ms", c.can.esc_timeout_ms, Range{10, 5000});
+    c.can.setpoint_timeout_ms = s.number("setpoint_timeout_ms", c.can.setpoint_timeout_ms, Range{10, 5000});
+    s.finish();
+  }
+  c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
+  if (root.has("faults")) {
+    for (const auto& f : root.sections("faults")) c.faults.push_back(fault_from_section(f));
+  }
+  root.finish();
+  return c;
+}
+
+SimConfig SimConfig::load(const std::string& path) { return from_section(Section::load_file(path)); }
+
+}  // namespace lfc::sim

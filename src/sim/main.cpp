@@ -1,0 +1,355 @@
+// lfc-sim --config config/sim.yaml [--out DIR]: the simulated vehicle and mocap system.
+//
+// Composition root of the simulator process: the plant (VehicleSim) in real time, its DroneCAN
+// nodes on SocketCAN (SimBus), the mocap system on DDS (PoseStamped at mocap.rate_hz with
+// latency, noise and dropouts; the scenario's obstacles as an ObstacleArray), fault injection
+// from the config and from stdin (one command per line, see sim/config.hpp), and the truth:
+// DIR/sim_trajectory.csv and DIR/sim_summary.json written as it runs / at exit.
+//
+// It runs at SCHED_OTHER on purpose: on a one-CPU machine the daemon's RT threads must win.
+// Exit: SIGINT/SIGTERM (status 0), bad config (2), start-up failure (1).
+
+#include "lfc/common/clock.hpp"
+#include "lfc/dds/conversions.hpp"
+#include "lfc/dds/entities.hpp"
+#include "lfc/guidance/obstacle.hpp"
+#include "lfc/sim/config.hpp"
+#include "lfc/sim/sim_bus.hpp"
+#include "lfc/sim/vehicle_sim.hpp"
+
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lfc_msgs/msg/ObstacleArrayPubSubTypes.h"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+void sleep_until_ns(std::int64_t t_ns) {
+  timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop.load()) {
+  }
+}
+
+/// Faults typed on stdin, handed to the loop.
+class CommandInbox {
+ public:
+  void push(const lfc::sim::Fault& f) {
+    std::lock_guard<std::mutex> lock(m_);
+    q_.push_back(f);
+  }
+  bool pop(lfc::sim::Fault& f) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (q_.empty()) return false;
+    f = q_.front();
+    q_.pop_front();
+    return true;
+  }
+  std::atomic<bool> clear{false};
+
+ private:
+  std::mutex m_;
+  std::deque<lfc::sim::Fault> q_;
+};
+
+void read_commands(CommandInbox& inbox) {
+  std::string line;
+  while (!g_stop.load()) {
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    const int r = ::poll(&p, 1, 200);
+    if (r <= 0) continue;
+    if (!std::getline(std::cin, line)) return;  // stdin closed: no more commands
+    if (line.empty()) continue;
+    if (line == "clear") {
+      inbox.clear.store(true);
+      std::fprintf(stderr, "lfc-sim: faults cleared\n");
+      continue;
+    }
+    lfc::sim::Fault f;
+    const std::string err = lfc::sim::fault_from_command(line, f);
+    if (!err.empty()) {
+      std::fprintf(stderr, "lfc-sim: command '%s' rejected: %s\n", line.c_str(), err.c_str());
+      continue;
+    }
+    inbox.push(f);
+  }
+}
+
+struct ActiveFault {
+  lfc::sim::Fault f;
+  double begin_s = 0.0;  // sim time
+  double end_s = std::numeric_limits<double>::infinity();
+  bool announced = false;
+};
+
+struct PendingPose {
+  std::int64_t publish_ns = 0;
+  std::int64_t capture_realtime_ns = 0;
+  Eigen::Vector3d pos_W_m;
+  Eigen::Quaterniond q_WB;
+};
+
+int run(int argc, char** argv) {
+  std::string config_path = "config/sim.yaml";
+  std::string out_dir = "sim-out";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) {
+      config_path = argv[++i];
+    } else if (a == "--out" && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else if (a == "-h" || a == "--help") {
+      std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR]\n"
+                  "stdin commands: mocap_dropout [s] | mocap_latency <ms> [s] | mocap_nan [s] | mocap_jump <m> [s]\n"
+                  "                silent_node <id> [s] | failed_esc <index> [s] | clear\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "lfc-sim: unknown argument '%s' (usage: lfc-sim [--config FILE] [--out DIR])\n", a.c_str());
+      return 2;
+    }
+  }
+  lfc::sim::SimConfig cfg;
+  try {
+    cfg = lfc::sim::SimConfig::load(config_path);
+  } catch (const lfc::config::ConfigError& e) {
+    std::fprintf(stderr, "lfc-sim: bad config: %s\n", e.what());
+    return 2;
+  }
+  std::filesystem::create_directories(out_dir);
+
+  lfc::sim::VehicleSimConfig vc;
+  vc.vehicle = cfg.scenario.vehicle;
+  vc.attitude = cfg.scenario.gains.attitude;
+  vc.start_pos_W_m = cfg.scenario.initial_pos_W_m;
+  vc.ground_z_m = cfg.ground_z_m;
+  vc.esc_timeout_s = cfg.can.esc_timeout_ms * 1e-3;
+  vc.setpoint_timeout_s = cfg.can.setpoint_timeout_ms * 1e-3;
+  lfc::sim::VehicleSim vehicle(vc);
+
+  lfc::can::SocketOptions opts;
+  opts.timestamps = false;
+  lfc::can::Socket socket(cfg.can.interface, opts);
+  lfc::sim::SimBus bus(socket, cfg.can);
+
+  lfc::dds::load_qos_profiles(cfg.dds.qos_file);
+  lfc::dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file);
+  lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> pose_writer(participant, cfg.dds.topics.mocap_pose,
+                                                                          lfc::dds::QosClass::Stream);
+  lfc::dds::Writer<lfc_msgs::msg::ObstacleArrayPubSubType> obstacle_writer(participant, cfg.dds.topics.obstacles,
+                                                                           lfc::dds::QosClass::Stream);
+
+  std::ofstream traj(out_dir + "/sim_trajectory.csv");
+  traj << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qw,qx,qy,qz,m0,m1,m2,m3,on_ground,min_clearance_m\n";
+
+  CommandInbox inbox;
+  std::thread reader([&inbox] { read_commands(inbox); });
+  reader.detach();  // blocked in poll at most 200 ms; the process exits right after the loop
+
+  std::vector<ActiveFault> faults;
+  std::vector<lfc::sim::Fault> scheduled = cfg.faults;
+  std::mt19937 rng(cfg.mocap.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::deque<PendingPose> pending;
+  geometry_msgs::msg::PoseStamped pose_msg;
+  lfc_msgs::msg::ObstacleArray obstacle_msg;
+
+  const double dt_s = 1.0 / cfg.physics_rate_hz;
+  const auto tick_ns = static_cast<std::int64_t>(1e9 * dt_s);
+  const auto mocap_period_ns = static_cast<std::int64_t>(1e9 / cfg.mocap.rate_hz);
+  const auto obstacle_period_ns = static_cast<std::int64_t>(1e9 / cfg.obstacles_rate_hz);
+  const auto traj_period_ns = static_cast<std::int64_t>(1e9 / cfg.trajectory_rate_hz);
+  const std::int64_t t0_ns = lfc::mono_now_ns();
+  std::int64_t next_tick = t0_ns, next_mocap = t0_ns, next_obstacles = t0_ns, next_traj = t0_ns;
+  double takeoff_s = -1.0;
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  std::uint64_t published = 0, dropped = 0;
+  lfc::sim::MotorSource last_source = lfc::sim::MotorSource::kNone;
+  std::fprintf(stderr, "lfc-sim: %s on %s, mocap %s at %.0f Hz (+%.1f ms), %zu obstacle(s), %zu scheduled fault(s)\n",
+               cfg.scenario.vehicle.name.c_str(), cfg.can.interface.c_str(), cfg.dds.topics.mocap_pose.c_str(),
+               cfg.mocap.rate_hz, cfg.mocap.latency_ms, cfg.scenario.obstacles.size(), cfg.faults.size());
+
+  while (!g_stop.load()) {
+    sleep_until_ns(next_tick);
+    next_tick += tick_ns;
+    const std::int64_t now_ns = lfc::mono_now_ns();
+    if (now_ns > next_tick + 20 * tick_ns) next_tick = now_ns;  // fell far behind: do not burst
+    const double t_s = static_cast<double>(now_ns - t0_ns) * 1e-9;
+
+    // Faults: from the schedule and from stdin.
+    if (takeoff_s < 0.0 && vehicle.ever_airborne()) takeoff_s = t_s;
+    for (auto it = scheduled.begin(); it != scheduled.end();) {
+      const double ref = it->from_takeoff ? takeoff_s : 0.0;
+      if (ref >= 0.0 && t_s >= ref + it->start_s) {
+        faults.push_back({*it, t_s, it->duration_s > 0 ? t_s + it->duration_s : std::numeric_limits<double>::infinity()});
+        it = scheduled.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    lfc::sim::Fault cmd;
+    while (inbox.pop(cmd)) {
+      faults.push_back({cmd, t_s, cmd.duration_s > 0 ? t_s + cmd.duration_s : std::numeric_limits<double>::infinity()});
+    }
+    if (inbox.clear.exchange(false)) faults.clear();
+    bool dropout = false, nan_pose = false;
+    double extra_latency_ms = 0.0, jump_m = 0.0;
+    std::array<bool, 4> esc_failed{};
+    std::array<bool, 128> silent{};
+    for (auto it = faults.begin(); it != faults.end();) {
+      if (t_s >= it->end_s) {
+        std::fprintf(stderr, "lfc-sim: t=%.2f fault %s ended\n", t_s, lfc::sim::to_string(it->f.kind));
+        it = faults.erase(it);
+        continue;
+      }
+      if (!it->announced) {
+        std::fprintf(stderr, "lfc-sim: t=%.2f fault %s started\n", t_s, lfc::sim::to_string(it->f.kind));
+        it->announced = true;
+      }
+      switch (it->f.kind) {
+        case lfc::sim::FaultKind::kMocapDropout: dropout = true; break;
+        case lfc::sim::FaultKind::kMocapLatency: extra_latency_ms += it->f.latency_ms; break;
+        case lfc::sim::FaultKind::kMocapNan: nan_pose = true; break;
+        case lfc::sim::FaultKind::kMocapJump: jump_m += it->f.jump_m; break;
+        case lfc::sim::FaultKind::kSilentNode: silent[it->f.node_id] = true; break;
+        case lfc::sim::FaultKind::kFailedEsc: esc_failed[it->f.esc_index] = true; break;
+      }
+      ++it;
+    }
+    for (std::size_t i = 0; i < 4; ++i) vehicle.set_esc_failed(i, esc_failed[i]);
+
+    // Bus in, plant, bus out.
+    bus.receive(vehicle, t_s, now_ns);
+    vehicle.step(t_s, dt_s);
+    if (vehicle.source() != last_source) {
+      const char* names[] = {"none (motors stopped)", "attitude setpoints", "raw ESC commands"};
+      std::fprintf(stderr, "lfc-sim: t=%.2f motors driven by %s\n", t_s, names[static_cast<int>(vehicle.source())]);
+      last_source = vehicle.source();
+    }
+    bus.transmit(vehicle, now_ns, [&silent](std::uint8_t node) { return silent[node]; });
+
+    const lfc::model::QuadState& s = vehicle.state();
+    for (const auto& o : cfg.scenario.obstacles) {
+      min_clearance_m = std::min(min_clearance_m, o.sample(t_s).clearance_m(s.pos_W_m));
+    }
+
+    // Mocap: capture now, publish after the latency.
+    if (now_ns >= next_mocap) {
+      next_mocap += mocap_period_ns;
+      if (now_ns > next_mocap) next_mocap = now_ns + mocap_period_ns;
+      const bool lose = dropout || uniform(rng) < cfg.mocap.dropout_probability;
+      if (lose) {
+        ++dropped;
+      } else {
+        PendingPose p;
+        p.capture_realtime_ns = lfc::realtime_now_ns();
+        p.publish_ns = now_ns + static_cast<std::int64_t>((cfg.mocap.latency_ms + extra_latency_ms) * 1e6);
+        const Eigen::Vector3d noise(normal(rng), normal(rng), normal(rng));
+        p.pos_W_m = s.pos_W_m + cfg.mocap.noise_pos_m * noise + Eigen::Vector3d(jump_m, 0, 0);
+        if (nan_pose) p.pos_W_m.x() = std::numeric_limits<double>::quiet_NaN();
+        const Eigen::Vector3d rot(normal(rng), normal(rng), normal(rng));
+        const Eigen::Vector3d rv = cfg.mocap.noise_rot_rad * rot;
+        p.q_WB = (s.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(rv.norm(), rv.norm() > 0 ? rv.normalized()
+                                                                                         : Eigen::Vector3d::UnitX())))
+                     .normalized();
+        pending.push_back(p);
+      }
+    }
+    while (!pending.empty() && pending.front().publish_ns <= now_ns) {
+      const PendingPose& p = pending.front();
+      lfc::dds::to_msg(p.pos_W_m, p.q_WB, p.capture_realtime_ns, cfg.dds.world_frame_id, pose_msg);
+      pose_writer.write(pose_msg);
+      ++published;
+      pending.pop_front();
+    }
+    if (now_ns >= next_obstacles && !cfg.scenario.obstacles.empty()) {
+      next_obstacles = now_ns + obstacle_period_ns;
+      lfc::dds::ObstacleSet set;
+      set.stamp_ns = now_ns;
+      const auto& lfc_cfg = cfg.scenario.gains.lfc;
+      for (std::size_t i = 0; i < cfg.scenario.obstacles.size() && i < lfc::dds::kMaxObstacles; ++i) {
+        const lfc::guidance::ObstacleState o = cfg.scenario.obstacles[i].sample(t_s);
+        lfc::dds::ObstacleState& d = set.items[set.count++];
+        d.id = static_cast<std::uint32_t>(i + 1);
+        d.pos_W_m = o.pos_W_m;
+        d.vel_W_mps = o.vel_W_mps;
+        d.shape = o.shape == lfc::guidance::Shape::sphere ? lfc::dds::ObstacleShape::Sphere
+                                                          : lfc::dds::ObstacleShape::Cylinder;
+        d.radius_m = o.radius_m;
+        d.height_m = std::isfinite(o.half_height_m) ? 2.0 * o.half_height_m : 100.0;
+        d.detection_radius_m = o.zone_radius_m;
+        d.zone_gain_mps = lfc_cfg.field_amplitude_mps;
+        d.zone_extent_m = Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / lfc_cfg.zone_sigmas);
+        d.stamp_ns = now_ns;
+      }
+      lfc::dds::to_msg(set, cfg.dds.world_frame_id, obstacle_msg);
+      obstacle_writer.write(obstacle_msg);
+    }
+    if (now_ns >= next_traj) {
+      next_traj = now_ns + traj_period_ns;
+      const auto& m = vehicle.motor_command();
+      char line[512];
+      std::snprintf(line, sizeof line, "%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.3f,%.3f,%d,%.4f\n",
+                    t_s, s.pos_W_m.x(), s.pos_W_m.y(), s.pos_W_m.z(), s.vel_W_mps.x(), s.vel_W_mps.y(),
+                    s.vel_W_mps.z(), s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), m[0], m[1], m[2], m[3],
+                    vehicle.on_ground() ? 1 : 0, min_clearance_m);
+      traj << line;
+    }
+  }
+
+  traj.flush();
+  const double body_radius = cfg.scenario.vehicle.body_radius_m;
+  const bool landed = vehicle.ever_airborne() && vehicle.on_ground();
+  std::ofstream js(out_dir + "/sim_summary.json");
+  js << "{\n  \"min_clearance_m\": " << (std::isfinite(min_clearance_m) ? min_clearance_m : -1.0)
+     << ",\n  \"body_radius_m\": " << body_radius
+     << ",\n  \"collision\": " << (min_clearance_m < body_radius ? "true" : "false")
+     << ",\n  \"airborne\": " << (vehicle.ever_airborne() ? "true" : "false")
+     << ",\n  \"landed\": " << (landed ? "true" : "false")
+     << ",\n  \"motors_stopped\": " << (vehicle.motors_stopped() ? "true" : "false")
+     << ",\n  \"last_touchdown_speed_mps\": " << vehicle.last_touchdown_speed_mps()
+     << ",\n  \"max_touchdown_speed_mps\": " << vehicle.max_touchdown_speed_mps()
+     << ",\n  \"mocap_published\": " << published << ",\n  \"mocap_dropped\": " << dropped
+     << ",\n  \"can_rx_attitude_setpoints\": " << bus.stats().rx_attitude_setpoints
+     << ",\n  \"can_rx_raw_commands\": " << bus.stats().rx_raw_commands
+     << ",\n  \"can_rx_malformed\": " << bus.rx_stats().malformed()
+     << ",\n  \"can_tx_failures\": " << bus.stats().tx_failures << "\n}\n";
+  std::fprintf(stderr, "lfc-sim: stopped; landed=%d touchdown=%.2f m/s min_clearance=%.3f m\n", landed ? 1 : 0,
+               vehicle.last_touchdown_speed_mps(), min_clearance_m);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    return run(argc, argv);
+  } catch (const lfc::config::ConfigError& e) {
+    std::fprintf(stderr, "lfc-sim: bad config: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lfc-sim: %s\n", e.what());
+    return 1;
+  }
+}

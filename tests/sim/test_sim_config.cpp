@@ -1,0 +1,77 @@
+// lfc-sim configuration and fault commands: every bad input names what, where and why.
+#include "lfc/sim/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace lfc::sim {
+namespace {
+
+std::string config_error(const std::string& yaml) {
+  try {
+    SimConfig::from_section(config::Section::load_string(yaml, "sim.yaml"));
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::string kScenario = "scenario: experiment_arc\n";
+
+TEST(SimConfig, LoadsTheShippedFile) {
+  const SimConfig c = SimConfig::load(std::string(LFC_SOURCE_DIR) + "/config/sim.yaml");
+  EXPECT_EQ(c.scenario.vehicle.name, "quad_249g");
+  EXPECT_EQ(c.scenario.obstacles.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.mocap.rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(c.can.esc_timeout_ms, 200.0);
+}
+
+TEST(SimConfig, Errors) {
+  EXPECT_EQ(config_error(kScenario + "physics_rate_hz: 50\n"), "sim.yaml:2: physics_rate_hz: 50 is out of range [100, 2000]");
+  EXPECT_EQ(config_error(kScenario + "mocap: {rate_hz: 100, latncy_ms: 3}\n"), "sim.yaml:2: mocap.latncy_ms: unknown key");
+  EXPECT_EQ(config_error(kScenario + "faults: [{kind: meteor}]\n"),
+            "sim.yaml:2: faults[0].kind: 'meteor' is not one of: mocap_dropout, mocap_latency, mocap_nan, mocap_jump, "
+            "silent_node, failed_esc");
+  EXPECT_EQ(config_error(kScenario + "faults: [{kind: failed_esc, esc_index: 4}]\n"),
+            "sim.yaml:2: faults[0].esc_index: 4 is out of range [0, 3]");
+  EXPECT_EQ(config_error("physics_rate_hz: 400\n"), "sim.yaml:1: scenario: required key is missing");
+}
+
+TEST(SimConfig, ScheduledFault) {
+  const SimConfig c = SimConfig::from_section(config::Section::load_string(
+      kScenario + "faults: [{kind: mocap_dropout, start_s: 10, duration_s: 2, from: takeoff}]\n", "sim.yaml"));
+  ASSERT_EQ(c.faults.size(), 1u);
+  EXPECT_EQ(c.faults[0].kind, FaultKind::kMocapDropout);
+  EXPECT_TRUE(c.faults[0].from_takeoff);
+  EXPECT_DOUBLE_EQ(c.faults[0].duration_s, 2.0);
+}
+
+TEST(SimFaultCommand, ParsesEveryKind) {
+  Fault f;
+  EXPECT_EQ(fault_from_command("mocap_dropout 3", f), "");
+  EXPECT_EQ(f.kind, FaultKind::kMocapDropout);
+  EXPECT_DOUBLE_EQ(f.duration_s, 3.0);
+  EXPECT_EQ(fault_from_command("silent_node 21", f), "");
+  EXPECT_EQ(f.node_id, 21);
+  EXPECT_DOUBLE_EQ(f.duration_s, 0.0);
+  EXPECT_EQ(fault_from_command("failed_esc 2 1.5", f), "");
+  EXPECT_EQ(f.esc_index, 2);
+  EXPECT_EQ(fault_from_command("mocap_latency 50", f), "");
+  EXPECT_DOUBLE_EQ(f.latency_ms, 50.0);
+  EXPECT_EQ(fault_from_command("mocap_jump 0.5 0.1", f), "");
+  EXPECT_DOUBLE_EQ(f.jump_m, 0.5);
+}
+
+TEST(SimFaultCommand, RejectsBadCommands) {
+  Fault f;
+  EXPECT_EQ(fault_from_command("explode", f), "unknown fault 'explode'");
+  EXPECT_EQ(fault_from_command("silent_node", f), "silent_node: missing argument");
+  EXPECT_EQ(fault_from_command("silent_node 200", f), "silent_node: node ID must be 1..127");
+  EXPECT_EQ(fault_from_command("failed_esc 7", f), "failed_esc: ESC index must be 0..3");
+  EXPECT_EQ(fault_from_command("mocap_dropout 1 extra", f), "mocap_dropout: unexpected 'extra'");
+  EXPECT_EQ(fault_from_command("mocap_dropout -1", f), "mocap_dropout: duration must be >= 0");
+}
+
+}  // namespace
+}  // namespace lfc::sim
