@@ -2,3 +2,14 @@ lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp LIBS lfc::msgs)
 
 # Pure cores, no DDS traffic.
 lfc_test(test_mocap_filter SOURCES test_mocap_filter.cpp LIBS lfc::dds)
+lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp LIBS lfc::dds)
+
+# DDS traffic: in-process and with lfc-topic in other processes. Each CTest entry picks a domain
+# from its pid (test_support.hpp).
+foreach(t test_dds_pubsub)
+  lfc_test(${t} SOURCES ${t}.cpp LIBS lfc::dds TIMEOUT 180)
+  add_dependencies(${t} lfc-topic)
+  target_compile_definitions(${t} PRIVATE
+    LFC_TOPIC_BIN="$<TARGET_FILE:lfc-topic>"
+    LFC_MCAP_READER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/mcap-reader")
+endforeach()

@@ -1,0 +1,234 @@
+// Every message type crosses Fast DDS in-process and between processes (lfc-topic pub in a
+// child process); the QoS profiles carry the documented policies; the flight mode reaches a late
+// joiner; commands are validated and acknowledged; a QoS incompatibility is detected by name.
+#include "lfc/common/clock.hpp"
+#include "lfc/dds/command_subscriber.hpp"
+#include "lfc/dds/entities.hpp"
+#include "lfc/dds/telemetry_publisher.hpp"
+#include "lfc/dds/type_registry.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+namespace lfc::dds {
+namespace {
+
+using test::Child;
+using test::test_domain;
+
+std::string topic_for(const TypeInfo& t) {
+  std::string s = "rt/lfc_test/" + t.ros_name;
+  return s;
+}
+
+bool take_within(ReaderBase& r, OwnedSample& s, int timeout_ms) {
+  fdds::SampleInfo info;
+  for (int i = 0; i < timeout_ms / 5; ++i) {
+    if (r.take_untyped(s.get(), info)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST(QosProfiles, CarryTheDocumentedPolicies) {
+  Participant p(test_domain(), default_qos_file());
+  const auto stream = p.reader_qos(QosClass::Stream);
+  EXPECT_EQ(stream.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(stream.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(stream.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(stream.history().depth, 1);
+  const auto sw = p.writer_qos(QosClass::Stream);
+  EXPECT_EQ(sw.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(sw.history().depth, 1);
+  const auto state = p.writer_qos(QosClass::State);
+  EXPECT_EQ(state.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(state.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(p.reader_qos(QosClass::State).durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  const auto cmd = p.reader_qos(QosClass::Command);
+  EXPECT_EQ(cmd.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(cmd.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(cmd.history().depth, 16);
+}
+
+TEST(Participant, MissingProfileFileIsNamed) {
+  try {
+    Participant p(test_domain(), "/nonexistent/lfc_qos.xml");
+    FAIL() << "expected DdsError";
+  } catch (const DdsError& e) {
+    EXPECT_STREQ(e.what(), "QoS profile file /nonexistent/lfc_qos.xml: no such file");
+  }
+}
+
+TEST(Participant, TopicReusedWithAnotherTypeIsRefused) {
+  Participant p(test_domain(), default_qos_file());
+  const TypeInfo* a = find_type_by_ros_name("geometry_msgs/msg/Point");
+  const TypeInfo* b = find_type_by_ros_name("geometry_msgs/msg/Vector3");
+  WriterBase w(p, "rt/lfc_test/clash", a->make_type(), QosClass::Stream);
+  try {
+    WriterBase w2(p, "rt/lfc_test/clash", b->make_type(), QosClass::Stream);
+    FAIL() << "expected DdsError";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("topic rt/lfc_test/clash is already used with type geometry_msgs::msg::dds_::Point_"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PubSub, EveryTypeRoundTripsInProcess) {
+  Participant p(test_domain(), default_qos_file());
+  std::uint32_t seed = 1;
+  for (const auto& t : all_types()) {
+    SCOPED_TRACE(t.ros_name);
+    ReaderBase r(p, topic_for(t), t.make_type(), QosClass::Command);
+    WriterBase w(p, topic_for(t), t.make_type(), QosClass::Command);
+    ASSERT_TRUE(w.wait_for_readers(1, 5000));
+    OwnedSample out(t);
+    t.fill_example(out.get(), seed);
+    ASSERT_TRUE(w.write_untyped(out.get()));
+    OwnedSample in(t);
+    ASSERT_TRUE(take_within(r, in, 5000));
+    EXPECT_EQ(in.text(TextStyle::Json), out.text(TextStyle::Json));
+    ++seed;
+  }
+}
+
+TEST(PubSub, EveryTypeRoundTripsBetweenProcesses) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  std::vector<std::unique_ptr<ReaderBase>> readers;
+  std::vector<std::unique_ptr<Child>> children;
+  std::uint32_t seed = 11;
+  for (const auto& t : all_types()) {
+    readers.push_back(std::make_unique<ReaderBase>(p, topic_for(t), t.make_type(), QosClass::Command));
+    children.push_back(std::make_unique<Child>(std::vector<std::string>{
+        LFC_TOPIC_BIN, "--domain", std::to_string(domain), "pub", topic_for(t), "--type", t.ros_name, "--example",
+        "--seed", std::to_string(seed++), "--qos-class", "command", "--wait-subscribers", "1", "--rate", "20",
+        "--count", "400", "--timeout", "60"}));
+  }
+  seed = 11;
+  std::size_t i = 0;
+  for (const auto& t : all_types()) {
+    SCOPED_TRACE(t.ros_name);
+    OwnedSample in(t);
+    ASSERT_TRUE(take_within(*readers[i], in, 30000)) << "no sample from the lfc-topic process";
+    OwnedSample expected(t);
+    t.fill_example(expected.get(), seed);
+    EXPECT_EQ(in.text(TextStyle::Json), expected.text(TextStyle::Json));
+    ++seed;
+    ++i;
+  }
+}
+
+TEST(Telemetry, FlightModeReachesALateJoinerAndStreamsArePublished) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  DdsConfig cfg = DdsConfig::defaults();
+  cfg.topics = TopicNames::with_prefix("rt/lfc_test");
+  TelemetryPublisher tp(p, cfg);
+  FlightModeOut m;
+  m.stamp_ns = lfc::mono_now_ns();
+  m.mode = FlightModeKind::Hover;
+  m.reason.assign("takeoff complete");
+  ASSERT_TRUE(tp.publish(m));
+  // A reader created after the write, in another participant, still gets it (transient local).
+  Participant late(domain, default_qos_file());
+  Reader<lfc_msgs::msg::FlightModePubSubType> r(late, cfg.topics.mode, QosClass::State);
+  lfc_msgs::msg::FlightMode got;
+  fdds::SampleInfo info;
+  bool ok = false;
+  for (int i = 0; i < 1000 && !ok; ++i) {
+    ok = r.take(got, info);
+    if (!ok) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(got.mode(), 3);
+  EXPECT_STREQ(got.name().c_str(), "HOVER");
+  EXPECT_STREQ(got.reason().c_str(), "takeoff complete");
+
+  Reader<nav_msgs::msg::OdometryPubSubType> odom(late, cfg.topics.odom, QosClass::Stream);
+  StateOut s;
+  s.stamp_ns = lfc::mono_now_ns();
+  s.pos_W_m = {1, 2, 3};
+  nav_msgs::msg::Odometry o;
+  ok = false;
+  for (int i = 0; i < 1000 && !ok; ++i) {
+    tp.publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ok = odom.take(o, info);
+  }
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(o.pose().pose().position().z(), 3.0);
+  EXPECT_EQ(o.header().frame_id(), "world");
+  EXPECT_EQ(o.child_frame_id(), "base_link");
+}
+
+TEST(Commands, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCaller) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test");
+  CommandSubscriber sub(p, topics, CommandLimits{});
+  Participant client(domain, default_qos_file());
+  Writer<lfc_msgs::msg::CommandPubSubType> w(client, topics.command, QosClass::Command);
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(client, topics.command_ack, QosClass::Command);
+  ASSERT_TRUE(w.wait_for_readers(1, 5000));
+  lfc_msgs::msg::Command bad;
+  bad.request_id(1);
+  bad.kind(3);  // takeoff
+  bad.altitude_m(std::numeric_limits<double>::quiet_NaN());
+  lfc_msgs::msg::Command unknown;
+  unknown.request_id(2);
+  unknown.kind(99);
+  lfc_msgs::msg::Command good;
+  good.request_id(3);
+  good.kind(1);  // arm
+  ASSERT_TRUE(w.write(bad));
+  ASSERT_TRUE(w.write(unknown));
+  ASSERT_TRUE(w.write(good));
+  CommandRequest req;
+  bool got = false;
+  for (int i = 0; i < 1000 && !got; ++i) {
+    got = sub.poll(req);
+    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(got);
+  EXPECT_EQ(req.request_id, 3u);
+  EXPECT_EQ(req.kind, CommandKind::Arm);
+  EXPECT_EQ(sub.rejected(), 2u);
+  ASSERT_TRUE(sub.ack(req, true, ""));
+  std::map<std::uint32_t, lfc_msgs::msg::CommandAck> by_id;
+  lfc_msgs::msg::CommandAck a;
+  fdds::SampleInfo info;
+  for (int i = 0; i < 1000 && by_id.size() < 3; ++i) {
+    while (acks.take(a, info)) by_id[a.request_id()] = a;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(by_id.size(), 3u);
+  EXPECT_FALSE(by_id[1].accepted());
+  EXPECT_STREQ(by_id[1].reason().c_str(), "altitude_m nan is outside [0.2, 3]");
+  EXPECT_FALSE(by_id[2].accepted());
+  EXPECT_EQ(by_id[2].kind(), 99);
+  EXPECT_STREQ(by_id[2].reason().c_str(), "unknown command kind 99 (known: 1 arm .. 7 kill)");
+  EXPECT_TRUE(by_id[3].accepted());
+  EXPECT_STREQ(by_id[3].reason().c_str(), "");
+}
+
+TEST(Qos, IncompatibleReliabilityIsDetectedByName) {
+  const int domain = test_domain();
+  Participant a(domain, default_qos_file());
+  Participant b(domain, default_qos_file());
+  const TypeInfo* t = find_type_by_ros_name("lfc_msgs/msg/FlightMode");
+  ReaderBase reliable(a, "rt/lfc_test/mode", t->make_type(), QosClass::State);
+  WriterBase best_effort(b, "rt/lfc_test/mode", t->make_type(), QosClass::Stream);
+  for (int i = 0; i < 1000 && reliable.status().incompatible_count.load() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(reliable.status().incompatible_count.load(), 0u);
+  EXPECT_STREQ(qos_policy_name(reliable.status().last_incompatible_policy.load()), "RELIABILITY");
+  EXPECT_EQ(reliable.status().matched.load(), 0);
+  EXPECT_GT(best_effort.status().incompatible_count.load(), 0u);
+}
+
+}  // namespace
+}  // namespace lfc::dds
