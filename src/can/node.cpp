@@ -22,6 +22,15 @@ OutputMode parse_output_mode(std::string_view text) {
   throw std::invalid_argument("CAN output mode '" + std::string(text) + "' is not one of: attitude, motors");
 }
 
+std::vector<Filter> dronecan_node_filters() {
+  std::vector<Filter> f;
+  for (std::uint16_t dtid : {dronecan::NodeStatus::kDtid, dronecan::EscStatus::kDtid, dronecan::AhrsSolution::kDtid}) {
+    // Bits 23..8 are the DTID; bit 7 (service frame) must be 0.
+    f.push_back(Filter{static_cast<std::uint32_t>(dtid) << 8, 0x00FFFF80U});
+  }
+  return f;
+}
+
 const char* to_string(OutputMode m) noexcept { return m == OutputMode::attitude ? "attitude" : "motors"; }
 
 DroneCanNode::DroneCanNode(Socket& socket, const DroneCanNodeConfig& config)

@@ -2,43 +2,32 @@
 // Label vcan: runs where vcan0 exists (natively or inside the user-mode Linux guest).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <chrono>
-#include <cstdio>
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <string>
-#include <thread>
 
 #include "lfc/can/socketcan.hpp"
+#include "vcan_util.hpp"
 
 namespace {
 
-std::string run(const std::string& cmd) {
-  std::array<char, 512> buf{};
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return out;
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) out += buf.data();
-  ::pclose(p);
-  return out;
-}
+using lfc::can::test::Capture;
 
 TEST(VcanHarness, FrameSentByLfcIsPrintedByCandump) {
-  // GIVEN candump listening for exactly one frame on vcan0
-  std::string dumped;
-  std::thread dump([&] { dumped = run("timeout 10 candump -L -n 1 vcan0"); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  // WHEN lfc sends an extended frame
+  // GIVEN candump listening on vcan0 (known to be listening: it printed a sync frame)
   lfc::can::Socket sock("vcan0");
+  Capture dump("harness_candump", "candump -L vcan0");
+  ASSERT_TRUE(dump.wait_listening(sock, "vcan0 7FF#")) << "candump did not start: " << dump.err();
+  // WHEN lfc sends an extended frame
   lfc::can::Frame f;
   f.id = 0x1001550A;
   f.len = 8;
   const std::uint8_t payload[8] = {0x78, 0x56, 0x34, 0x12, 0x00, 0xCD, 0xAB, 0xC0};
   std::copy(std::begin(payload), std::end(payload), f.data);
   ASSERT_EQ(sock.send(f), lfc::can::IoStatus::ok);
-  dump.join();
   // THEN candump printed that ID (8 hex digits: extended) and data
-  EXPECT_NE(dumped.find("vcan0 1001550A#7856341200CDABC0"), std::string::npos) << "candump printed: " << dumped;
+  EXPECT_TRUE(dump.wait_for("vcan0 1001550A#7856341200CDABC0", 1)) << "candump printed: " << dump.out();
 }
 
 TEST(VcanHarness, FrameFromCansendIsReceivedByLfc) {

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "lfc/can/dronecan/messages.hpp"
 #include "lfc/can/dronecan/trackers.hpp"
@@ -38,6 +39,11 @@ enum class OutputMode : std::uint8_t {
 /// "attitude" / "motors"; throws std::invalid_argument naming the allowed values. Not RT-safe.
 OutputMode parse_output_mode(std::string_view text);
 const char* to_string(OutputMode m) noexcept;
+
+/// Kernel receive filters for the message types DroneCanNode consumes (NodeStatus,
+/// esc.Status, ahrs.Solution; message frames only), for SocketOptions::filters: a busy bus's
+/// other traffic then never reaches the CAN thread. Not RT-safe (allocates; start-up).
+std::vector<Filter> dronecan_node_filters();
 
 struct DroneCanNodeConfig {
   std::uint8_t node_id = 100;                        ///< 1..127, unique on the bus
