@@ -36,9 +36,9 @@ lfc:
   k_p: [0.2, 0.2, 0.2]
   k_d: [0.1, 0.1, 0.1]
   field_amplitude_mps: [6, 6, 0.0]
-  zone_sigmas: 2.5
+  zone_sigmas: 2.25
   cutoff_sigmas: 4.0
-  lateral_gain: 1.0
+  lateral_gain: 1.5
   lateral_ramp_m: 0.2
   tie_break_m: 0.05
   core_m: 0.05

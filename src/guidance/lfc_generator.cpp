@@ -121,12 +121,14 @@ Status LfcGenerator::step(const TrajectorySample& leader, const VehicleSample& v
   const Eigen::Vector3d& p = vehicle.pos_W_m;
   const Eigen::Vector3d& v = vehicle.vel_W_mps;
 
-  const Eigen::Vector3d e_hat_dot = leader.vel_W_mps + v_ob - v;                     // (13)
-  const Eigen::Vector3d E = p - r;                                                   // (11), e_j = 0
-  const Eigen::Vector3d rest = config_.k_s.cwiseProduct(leader.vel_W_mps) + config_.k_cl.cwiseProduct(leader.pos_W_m - r) +
-                               config_.k_ob.cwiseProduct(e_hat_dot) + config_.k_p.cwiseProduct(E) +
-                               config_.k_d.cwiseProduct(v);
-  Eigen::Vector3d r_dot = rest.cwiseQuotient(Eigen::Vector3d::Ones() + config_.k_d);  // (12) solved for dr/dt
+  // (12) with (13) and (11); dr/dt appears on both sides (through e_hat_dot and dE/dt):
+  //   dr/dt (1 + K_ob + K_D) = K_S v_L + K_CL (L - r) + K_ob (v_L + V_ob) + K_P (p - r) + K_D v
+  const Eigen::Vector3d E = p - r;  // (11), with e_j = 0
+  const Eigen::Vector3d rhs = config_.k_s.cwiseProduct(leader.vel_W_mps) +
+                              config_.k_cl.cwiseProduct(leader.pos_W_m - r) +
+                              config_.k_ob.cwiseProduct(leader.vel_W_mps + v_ob) + config_.k_p.cwiseProduct(E) +
+                              config_.k_d.cwiseProduct(v);
+  Eigen::Vector3d r_dot = rhs.cwiseQuotient(Eigen::Vector3d::Ones() + config_.k_ob + config_.k_d);
   const double speed = r_dot.norm();
   if (speed > config_.max_ref_speed_mps) r_dot *= config_.max_ref_speed_mps / speed;
 
@@ -134,7 +136,7 @@ Status LfcGenerator::step(const TrajectorySample& leader, const VehicleSample& v
   state_.output.vel_W_mps = r_dot;
   state_.output.acc_W_mps2 = leader.acc_W_mps2;
   state_.v_ob_W_mps = v_ob;
-  state_.e_hat_dot_mps = e_hat_dot;
+  state_.e_hat_dot_mps = leader.vel_W_mps + v_ob - r_dot;  // (13)
   state_.consensus_E_m = E;
   state_.closed_loop_error_m = leader.pos_W_m - r;
   state_.max_field = 0.0;

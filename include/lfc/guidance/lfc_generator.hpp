@@ -7,9 +7,13 @@
 //   leader L (ideal reference), vehicle p, generator output r (the LFC reference)
 //   e_i = r - p            vehicle tracking error;  e_j = 0 (the virtual leader tracks ideally)
 //   E   = e_j - e_i = p - r,  dE/dt = v - dr/dt                                          (11)
-//   ê'  = (v_L + V_ob) - v                                                              (13)
+//   ê'  = (v_L + V_ob) - dr/dt   (the rate of the agent's reference, not the measured v) (13)
 //   dr/dt = K_S v_L + K_CL (L - r) + K_ob ê' + K_P E + K_D dE/dt                         (12)
-//         (solved for dr/dt, which appears on both sides through dE/dt), |dr/dt| <= max_ref_speed
+//         solved for dr/dt, which appears on both sides:
+//   dr/dt = [K_S v_L + K_CL (L - r) + K_ob (v_L + V_ob) + K_P E + K_D v] / (1 + K_ob + K_D)
+//   then |dr/dt| <= max_ref_speed. (With the measured v in (13) the sampled loop has the factor
+//   -(K_ob - K_D)/(1 + K_D) on the previous rate and diverges for K_ob > 1 + 2 K_D when the
+//   vehicle follows closely; docs/guidance.md.)
 //   V_ob(p) = sum_m a (.) g_m(p) (n_m(p) + lambda_m(p) l_m)                               (14)
 //   g_m(p)  = exp(-|D_m(p)|^2 / (2 c_m^2)), D_m = p minus the nearest point of obstacle m's
 //             shape, c_m = (zone_radius - radius) / zone_sigmas; smoothly cut to 0 beyond
@@ -44,16 +48,17 @@
 
 namespace lfc::guidance {
 
+/// Defaults equal config/gains/default.yaml (the tuned set, docs/guidance.md).
 struct LfcConfig {
   Eigen::Vector3d k_s = Eigen::Vector3d::Ones();
-  Eigen::Vector3d k_cl = Eigen::Vector3d::Constant(1.0);
+  Eigen::Vector3d k_cl = Eigen::Vector3d::Constant(2.5);
   Eigen::Vector3d k_ob = Eigen::Vector3d::Constant(4.0);
   Eigen::Vector3d k_p = Eigen::Vector3d::Constant(0.2);
   Eigen::Vector3d k_d = Eigen::Vector3d::Constant(0.1);
-  Eigen::Vector3d field_amplitude_mps{2.0, 2.0, 0.0};  ///< a_x, a_y, a_z of (15)
-  double zone_sigmas = 2.5;
+  Eigen::Vector3d field_amplitude_mps{6.0, 6.0, 0.0};  ///< a_x, a_y, a_z of (15)
+  double zone_sigmas = 2.25;
   double cutoff_sigmas = 4.0;
-  double lateral_gain = 1.0;
+  double lateral_gain = 1.5;
   double lateral_ramp_m = 0.2;
   double tie_break_m = 0.05;
   double core_m = 0.05;

@@ -1,0 +1,191 @@
+// The issue's targets on the paper's three scenarios and the extra ones, determinism, the
+// unavoidable case, scenario-file errors with their exact messages, and the command line.
+
+#include "lfc/scenario/runner.hpp"
+#include "lfc/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+using lfc::scenario::Runner;
+using lfc::scenario::Scenario;
+using lfc::scenario::Summary;
+
+const std::string kRoot = LFC_SOURCE_DIR;
+
+Summary run(const std::string& path, std::string* csv = nullptr) {
+  const Scenario sc = Scenario::load(kRoot + "/" + path);
+  std::ostringstream out;
+  Runner runner(sc);
+  Summary s = runner.run(csv != nullptr ? &out : nullptr);
+  if (csv != nullptr) *csv = out.str();
+  return s;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// The safety targets of the issue, for every scenario with an avoidable obstacle.
+void expect_safe_and_back(const Summary& s) {
+  EXPECT_FALSE(s.collision) << s.name;
+  EXPECT_GE(s.min_clearance_m, 0.20) << s.name;
+  EXPECT_GE(s.min_clearance_m, s.body_radius_m) << s.name;
+  EXPECT_GE(s.zone_exit_time_s, 0.0) << s.name << ": the obstacle never reached the reference";
+  EXPECT_LE(s.recovery_time_s, 10.0) << s.name;
+  EXPECT_TRUE(s.recovered) << s.name;
+  EXPECT_TRUE(s.finite) << s.name;
+  EXPECT_EQ(s.rejected_steps, 0u) << s.name;
+}
+
+class Targets : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Targets, NoCollisionClearanceAndBackWithin5cmIn10s) { expect_safe_and_back(run(GetParam())); }
+
+INSTANTIATE_TEST_SUITE_P(Paper, Targets,
+                         ::testing::Values("config/scenarios/hover_moving_obstacle.yaml",
+                                           "config/scenarios/circle_crossing_obstacle.yaml",
+                                           "config/scenarios/experiment_static_obstacle.yaml"));
+INSTANTIATE_TEST_SUITE_P(Extra, Targets,
+                         ::testing::Values("tests/scenario/scenarios/head_on.yaml",
+                                           "tests/scenario/scenarios/parked_on_path.yaml",
+                                           "tests/scenario/scenarios/two_obstacles.yaml",
+                                           "tests/scenario/scenarios/fast_obstacle.yaml"));
+
+TEST(Scenario, CircleWithoutObstaclesTracksWithin2cmRms) {
+  const Summary s = run("tests/scenario/scenarios/circle_no_obstacle.yaml");
+  EXPECT_LE(s.rms_tracking_error_m, 0.02);
+  EXPECT_FALSE(s.collision);
+  EXPECT_EQ(s.zone_exit_time_s, -1.0);
+}
+
+TEST(Scenario, UnavoidableObstacleReportsCollisionAndStaysFinite) {
+  const Summary s = run("tests/scenario/scenarios/unavoidable.yaml");
+  EXPECT_TRUE(s.collision);
+  EXPECT_LT(s.min_clearance_m, s.body_radius_m);
+  EXPECT_TRUE(s.finite);
+  EXPECT_EQ(lfc::scenario::to_json(s).find("nan"), std::string::npos);
+}
+
+TEST(Scenario, SameInputGivesTheSameBytes) {
+  std::string a;
+  std::string b;
+  const Summary sa = run("config/scenarios/hover_moving_obstacle.yaml", &a);
+  const Summary sb = run("config/scenarios/hover_moving_obstacle.yaml", &b);
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == b);
+  EXPECT_EQ(lfc::scenario::to_json(sa, false), lfc::scenario::to_json(sb, false));
+  EXPECT_EQ(lfc::scenario::obstacles_csv(sa), lfc::scenario::obstacles_csv(sb));
+}
+
+TEST(Scenario, SummaryHasTheIssueKeys) {
+  const std::string j = lfc::scenario::to_json(run("tests/scenario/scenarios/circle_no_obstacle.yaml"));
+  for (const char* k : {"\"min_clearance_m\"", "\"collision\"", "\"max_deviation_m\"", "\"rms_tracking_error_m\"",
+                        "\"final_error_m\"", "\"realtime_factor\""}) {
+    EXPECT_NE(j.find(k), std::string::npos) << k;
+  }
+}
+
+// ---- scenario file errors
+
+const char* kGood =
+    "name: t\nduration_s: 10\nvehicle: ardrone2\nreference: {type: hover, position_m: [0, 0, 1]}\n";
+
+std::string load_error(const std::string& text) {
+  return error_of([&] { (void)Scenario::from_section(lfc::config::Section::load_string(text, "bad.yaml")); });
+}
+
+TEST(ScenarioErrors, GoodTextLoads) { EXPECT_EQ(load_error(kGood), "(no error)"); }
+
+TEST(ScenarioErrors, UnknownTopLevelKey) {
+  EXPECT_EQ(load_error(std::string(kGood) + "speed: 3\n"), "bad.yaml:5: speed: unknown key");
+}
+
+TEST(ScenarioErrors, OutOfRangeDuration) {
+  EXPECT_EQ(load_error("name: t\nduration_s: -5\nvehicle: ardrone2\nreference: {type: hover, position_m: [0, 0, 1]}\n"),
+            "bad.yaml:2: duration_s: -5 is out of range [0.1, 3600]");
+}
+
+TEST(ScenarioErrors, UnknownVehicle) {
+  EXPECT_EQ(load_error("name: t\nduration_s: 5\nvehicle: concorde\nreference: {type: hover, position_m: [0, 0, 1]}\n"),
+            "bad.yaml: vehicle: 'concorde' is neither a file nor a name in " + kRoot + "/config/vehicles");
+}
+
+TEST(ScenarioErrors, ObstacleKeyTypo) {
+  EXPECT_EQ(load_error(std::string(kGood) +
+                       "obstacles:\n  - {position_m: [1, 0, 1], radius_m: 0.3, zone_radius_m: 0.7, colour: red}\n"),
+            "bad.yaml:6: obstacles[0].colour: unknown key");
+}
+
+TEST(ScenarioErrors, ReferenceOutOfRange) {
+  EXPECT_EQ(load_error("name: t\nduration_s: 5\nvehicle: ardrone2\n"
+                       "reference: {type: circle, center_m: [0, 0, 1], radius_m: 1, rate_radps: 9}\n"),
+            "bad.yaml:4: reference.rate_radps: 9 is out of range [-5, 5]");
+}
+
+TEST(ScenarioErrors, NanIsRejected) {
+  EXPECT_EQ(load_error("name: t\nduration_s: 5\nvehicle: ardrone2\nreference: {type: hover, position_m: [0, .nan, 1]}\n"),
+            "bad.yaml:4: reference.position_m[1]: '.nan' is not a finite number");
+}
+
+// ---- command line
+
+struct Exec {
+  int code;
+  std::string output;
+};
+
+Exec exec(const std::string& args) {
+  const std::string cmd = std::string(LFC_SCENARIO_EXE) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int st = ::pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+TEST(Cli, BadArgumentsExitNonZeroWithAMessage) {
+  Exec e = exec("--bogus");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.output.rfind("lfc-scenario: unknown argument '--bogus'\nusage: lfc-scenario", 0), 0u) << e.output;
+  e = exec("--scenario");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.output.rfind("lfc-scenario: option --scenario needs a value\n", 0), 0u) << e.output;
+  e = exec("--scenario x.yaml");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.output.rfind("lfc-scenario: missing --out DIR\n", 0), 0u) << e.output;
+  e = exec("--scenario /nonexistent.yaml --out /tmp/x");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.output, "lfc-scenario: /nonexistent.yaml: file not found\n");
+}
+
+TEST(Cli, WritesTheOutputFiles) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("lfc_scenario_test_" + std::to_string(::getpid()));
+  const Exec e = exec("--no-plots --scenario " + kRoot + "/tests/scenario/scenarios/unavoidable.yaml --out " + dir.string());
+  EXPECT_EQ(e.code, 0) << e.output;
+  for (const char* f : {"summary.json", "trajectory.csv", "obstacles.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::ifstream j(dir / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"collision\": true"), std::string::npos) << text;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
