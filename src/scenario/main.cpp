@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
               "recovery %.1f s, %.0fx real time\n",
               s.name.c_str(), s.min_clearance_m, s.body_radius_m, s.collision ? "true" : "false", s.max_deviation_m,
               s.rms_tracking_error_m, s.recovery_time_s, s.realtime_factor);
+  std::fflush(stdout);
   if (plots) {
     const int rc = run_plots(out_dir);
     if (rc > 0) std::cerr << "lfc-scenario: warning: plot-scenario failed (exit " << rc << ")\n";
