@@ -70,7 +70,22 @@ void sleep_until(std::int64_t t_ns) noexcept {
 
 // Touches `bytes` of this thread's stack below the caller's frame so that the pages are
 // resident (and, after mlockall(MCL_FUTURE), locked) before the first cycle.
+// Never touches closer than 32 KiB to the end of the stack: the thread's TLS (large under
+// sanitizers) lives in the same mapping and reduces what is left of stack_kib.
 [[gnu::noinline]] void prefault_stack(std::size_t bytes) noexcept {
+  pthread_attr_t attr;
+  if (::pthread_getattr_np(::pthread_self(), &attr) == 0) {
+    void* stack_lo = nullptr;
+    std::size_t stack_size = 0;
+    ::pthread_attr_getstack(&attr, &stack_lo, &stack_size);
+    ::pthread_attr_destroy(&attr);
+    const volatile char here = 0;
+    const auto sp = reinterpret_cast<std::uintptr_t>(&here);
+    const auto lo = reinterpret_cast<std::uintptr_t>(stack_lo);
+    const std::size_t margin = 32 * 1024;
+    const std::size_t free_bytes = sp > lo + margin ? sp - lo - margin : 0;
+    if (bytes > free_bytes) bytes = free_bytes;
+  }
   if (bytes == 0) return;
   auto* area = static_cast<volatile unsigned char*>(alloca(bytes));
   for (std::size_t i = 0; i < bytes; i += 4096) area[i] = 0;

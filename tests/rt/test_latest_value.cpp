@@ -85,13 +85,16 @@ TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
   const std::uint64_t n = scaled(2'000'000);
   auto lv = std::make_unique<LatestValue<State>>();
   std::atomic<bool> done{false};
+  std::atomic<int> started{0};
   constexpr int kReaders = 3;
   std::array<std::uint64_t, kReaders> torn{}, backwards{}, mismatched{}, reads{};
+  std::array<std::atomic<std::uint64_t>, kReaders> last_seen{};
   std::vector<std::thread> readers;
   for (int r = 0; r < kReaders; ++r) {
     readers.emplace_back([&, r] {
       std::uint64_t last = 0;
       State s;
+      started.fetch_add(1);
       while (!done.load(std::memory_order_acquire)) {
         const std::uint64_t v = lv->read(s);
         if (v == 0) continue;
@@ -100,10 +103,19 @@ TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
         if (v < last) ++backwards[static_cast<std::size_t>(r)];
         if (s.seq != v) ++mismatched[static_cast<std::size_t>(r)];
         last = v;
+        last_seen[static_cast<std::size_t>(r)].store(v, std::memory_order_relaxed);
       }
     });
   }
+  while (started.load() < kReaders) std::this_thread::yield();
   for (std::uint64_t i = 1; i <= n; ++i) lv->write(make_state(i));
+  // Let every reader see the final value at least once before stopping them.
+  while (true) {
+    bool all = true;
+    for (const auto& seen : last_seen) all = all && seen.load(std::memory_order_relaxed) == n;
+    if (all) break;
+    std::this_thread::yield();
+  }
   done.store(true, std::memory_order_release);
   for (auto& t : readers) t.join();
   State last;

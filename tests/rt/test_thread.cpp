@@ -18,6 +18,7 @@
 #include "lfc/common/config.hpp"
 #include "lfc/rt/latest_value.hpp"
 #include "lfc/rt/thread.hpp"
+#include "stress_scale.hpp"
 
 using lfc::config::ConfigError;
 using lfc::config::Section;
@@ -295,14 +296,20 @@ int run_without_privileges() {
   a.stop();
   b.stop();
   const auto r = lfc::rt::rt_privilege_report();
-  if (!r.fifo_refused || !r.mlock_failed || r.memory_locked) return 13;
+  if (!r.fifo_refused) return 13;
   if (a.got_fifo() || b.got_fifo()) return 14;
-  if (r.warnings.size() != 2) return 15;
-  const auto& mlock = r.warnings[0];
-  const auto& fifo = r.warnings[1];
-  if (mlock.find("CAP_IPC_LOCK") == std::string::npos || mlock.find("RLIMIT_MEMLOCK") == std::string::npos) return 16;
+  // ASan/TSan intercept mlockall() and make it a successful no-op: no memory warning there.
+  const bool expect_mlock_warning = !lfc::rt::test::kSanitized;
+  if (r.mlock_failed != expect_mlock_warning || r.memory_locked == expect_mlock_warning) return 18;
+  if (r.warnings.size() != (expect_mlock_warning ? 2U : 1U)) return 15;
+  const auto& fifo = r.warnings.back();
   if (fifo.find("CAP_SYS_NICE") == std::string::npos || fifo.find("RLIMIT_RTPRIO") == std::string::npos) return 17;
-  std::fprintf(stderr, "warnings:\n  %s\n  %s\n", mlock.c_str(), fifo.c_str());
+  if (expect_mlock_warning) {
+    const auto& mlock = r.warnings.front();
+    if (mlock.find("CAP_IPC_LOCK") == std::string::npos || mlock.find("RLIMIT_MEMLOCK") == std::string::npos)
+      return 16;
+  }
+  for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
 }
 

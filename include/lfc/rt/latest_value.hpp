@@ -17,8 +17,9 @@
 // sequence was even and unchanged around the copy. With several slots the writer never touches
 // the slot a reader is most likely copying, so retries are rare. A classic triple buffer would be
 // wait-free too but serves exactly one reader; the daemon has several readers per state.
-// The payload is stored as relaxed std::atomic<uint64_t> words, so the optimistic copy is not a
-// data race in the C++ memory model (and ThreadSanitizer agrees); T must be trivially copyable.
+// The payload is stored as std::atomic<uint64_t> words (release stores, acquire loads: plain moves
+// on x86-64), so the optimistic copy is not a data race in the C++ memory model and
+// ThreadSanitizer can check it; T must be trivially copyable.
 //
 // Threading: one writer thread; any number of reader threads. Non-copyable, non-movable.
 
@@ -59,10 +60,11 @@ class LatestValue {
     std::array<std::uint64_t, kWords> words{};
     std::memcpy(words.data(), &value, sizeof(T));
     const std::uint64_t seq = s.seq.load(std::memory_order_relaxed);
-    s.seq.store(seq + 1, std::memory_order_relaxed);      // odd: slot being written
-    std::atomic_thread_fence(std::memory_order_release);  // the odd seq is visible before data
-    s.version.store(version, std::memory_order_relaxed);
-    for (std::size_t i = 0; i < kWords; ++i) s.words[i].store(words[i], std::memory_order_relaxed);
+    s.seq.store(seq + 1, std::memory_order_relaxed);  // odd: slot being written
+    // Release stores: a reader whose acquire load sees any new word also sees the odd sequence.
+    // (Used instead of a release fence, which ThreadSanitizer cannot model; free on x86-64.)
+    s.version.store(version, std::memory_order_release);
+    for (std::size_t i = 0; i < kWords; ++i) s.words[i].store(words[i], std::memory_order_release);
     s.seq.store(seq + 2, std::memory_order_release);  // even: complete
     latest_.store(version, std::memory_order_release);
     if (notify_ != nullptr) notify_->signal();
@@ -80,9 +82,9 @@ class LatestValue {
       const std::uint64_t seq_before = s.seq.load(std::memory_order_acquire);
       if ((seq_before & 1U) != 0) continue;
       std::array<std::uint64_t, kWords> words{};
-      const std::uint64_t version = s.version.load(std::memory_order_relaxed);
-      for (std::size_t i = 0; i < kWords; ++i) words[i] = s.words[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);  // the data loads happen before the re-check
+      // Acquire loads keep the re-check of the sequence below after every data load.
+      const std::uint64_t version = s.version.load(std::memory_order_acquire);
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = s.words[i].load(std::memory_order_acquire);
       if (s.seq.load(std::memory_order_relaxed) != seq_before) continue;
       std::memcpy(static_cast<void*>(&out), words.data(), sizeof(T));
       return version;
