@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../model/error_of.hpp"
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -33,14 +35,7 @@ Gains default_gains() {
   return {PositionConfig::from_section(s.section("position")), AttitudeConfig::from_section(s.section("attitude"))};
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using lfc::test::error_of;
 
 PidConfig pid_config() {
   PidConfig c;

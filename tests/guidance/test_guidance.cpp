@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../model/error_of.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -37,14 +39,7 @@ using namespace lfc::guidance;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using lfc::test::error_of;
 
 LfcConfig default_lfc() {
   const auto s = lfc::config::Section::load_file(std::string(LFC_SOURCE_DIR) + "/config/gains/default.yaml");
@@ -200,7 +195,7 @@ TEST(Field, IsContinuousAcrossTheCentreAndTheLineOfApproach) {
       max_jump = std::max({max_jump, (b - a).norm(), (c - a).norm()});
     }
   }
-  // Lipschitz bound of the law: |a| (1/core + lateral_gain/lateral_ramp) ~ 6 x (20 + 5) per metre.
+  // Lipschitz bound of the law: |a| (1/core + lateral_gain/lateral_ramp) = 6 x (20 + 7.5) = 165 per metre.
   EXPECT_LT(max_jump, 200.0 * h);
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -23,14 +25,7 @@ using lfc::model::VehicleParams;
 
 VehicleParams ardrone() { return VehicleParams::load("ardrone2"); }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using lfc::test::error_of;
 
 TEST(Vehicle, BothShippedFilesLoad) {
   const VehicleParams a = ardrone();

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../model/error_of.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,14 +34,7 @@ Summary run(const std::string& path, std::string* csv = nullptr) {
   return s;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using lfc::test::error_of;
 
 // The safety targets of the issue, for every scenario with an avoidable obstacle.
 void expect_safe_and_back(const Summary& s) {
