@@ -37,9 +37,10 @@ endif()
 
 # SocketCAN driver and DroneCAN node on vcan0/vcan1 (label vcan: scripts/vcan-run).
 lfc_test(test_vcan_socketcan SOURCES test_vcan_socketcan.cpp LIBS lfc::can lfc::common LABELS vcan TIMEOUT 60)
-lfc_test(test_vcan_dronecan SOURCES test_vcan_dronecan.cpp LIBS lfc::can lfc::common LABELS vcan TIMEOUT 90)
+lfc_test(test_vcan_dronecan SOURCES test_vcan_dronecan.cpp alloc_counter.cpp LIBS lfc::can lfc::common LABELS vcan TIMEOUT 90)
 target_compile_definitions(test_vcan_dronecan PRIVATE LFC_CAN_TOOL="$<TARGET_FILE:lfc-can>")
 add_dependencies(test_vcan_dronecan lfc-can)
 
 # Pure parts of the driver and node helper (label unit).
 lfc_test(test_socketcan_unit SOURCES test_socketcan_unit.cpp LIBS lfc::can)
+lfc_test(test_no_allocation SOURCES test_no_allocation.cpp alloc_counter.cpp LIBS lfc::dronecan)

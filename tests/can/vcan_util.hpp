@@ -61,7 +61,9 @@ class Capture {
   Capture(const std::string& name, const std::string& cmd)
       : out_(::testing::TempDir() + name + ".out"), err_(::testing::TempDir() + name + ".err"),
         pid_file_(::testing::TempDir() + name + ".pid") {
+    // Stale files from an earlier run must not look like a started capture.
     std::remove(out_.c_str());
+    std::remove(err_.c_str());
     std::remove(pid_file_.c_str());
     const std::string sh = "sh -c 'echo $$ > " + pid_file_ + "; exec timeout 60 stdbuf -oL -eL " + cmd + " > " + out_ +
                            " 2> " + err_ + "' &";
