@@ -49,7 +49,7 @@ class Obstacle {
   /// Reads a scenario obstacle mapping; throws ConfigError (file, key, reason).
   static Obstacle from_section(const config::Section& s);
   /// Static or constant-velocity obstacle.
-  Obstacle(const ObstacleState& initial);
+  explicit Obstacle(const ObstacleState& initial);
   /// Along a waypoint path (initial.pos_W_m and vel_W_mps are ignored).
   Obstacle(const ObstacleState& shape, WaypointPath path);
 
