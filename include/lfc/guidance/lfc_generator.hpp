@@ -100,7 +100,7 @@ class LfcGenerator {
   /// Throws ConfigError on a bad config. Allocates the per-obstacle log storage.
   explicit LfcGenerator(const LfcConfig& config);
 
-  /// Starts r at ref_pos_W_m with zero rate. Not RT-safe only in that it is meant for set-up.
+  /// Starts r at ref_pos_W_m with zero rate (engage, or re-engage after a failsafe). RT-safe.
   void reset(const Eigen::Vector3d& ref_pos_W_m) noexcept;
   /// One step of (12). dt_s in (0, 0.5]. RT-safe.
   Status step(const TrajectorySample& leader, const VehicleSample& vehicle, std::span<const ObstacleState> obstacles,
