@@ -14,43 +14,18 @@
 using lfc::rt::Event;
 using lfc::rt::LatestValue;
 using lfc::rt::WaitResult;
-using lfc::rt::test::mix;
 using lfc::rt::test::scaled;
 
 namespace {
 
 // 80 bytes: ten words, so a torn copy (half old, half new) is visible.
-struct State {
-  std::uint64_t seq = 0;
-  std::array<std::uint64_t, 8> words{};
-  std::uint64_t checksum = 0;
-};
-
-State make_state(std::uint64_t seq) {
-  State s;
-  s.seq = seq;
-  s.checksum = seq;
-  for (std::size_t i = 0; i < s.words.size(); ++i) {
-    s.words[i] = mix(seq, i);
-    s.checksum += s.words[i];
-  }
-  return s;
-}
-
-bool whole(const State& s) {
-  std::uint64_t c = s.seq;
-  for (std::size_t i = 0; i < s.words.size(); ++i) {
-    if (s.words[i] != mix(s.seq, i)) return false;
-    c += s.words[i];
-  }
-  return c == s.checksum;
-}
+using State = lfc::rt::test::Checked<8>;
 
 }  // namespace
 
 TEST(LatestValue, NothingBeforeTheFirstWrite) {
   LatestValue<State> lv;
-  State s = make_state(7);
+  State s = State::make(7);
   EXPECT_EQ(lv.read(s), 0u);
   EXPECT_EQ(s.seq, 7u);  // untouched
   EXPECT_EQ(lv.version(), 0u);
@@ -58,11 +33,11 @@ TEST(LatestValue, NothingBeforeTheFirstWrite) {
 
 TEST(LatestValue, ReadReturnsTheNewestWriteAndItsVersion) {
   LatestValue<State> lv;
-  for (std::uint64_t i = 1; i <= 10; ++i) lv.write(make_state(100 + i));
+  for (std::uint64_t i = 1; i <= 10; ++i) lv.write(State::make(100 + i));
   State s;
   EXPECT_EQ(lv.read(s), 10u);
   EXPECT_EQ(s.seq, 110u);
-  EXPECT_TRUE(whole(s));
+  EXPECT_TRUE(s.whole());
   EXPECT_EQ(lv.version(), 10u);
   EXPECT_EQ(lv.failed_reads(), 0u);
 }
@@ -99,7 +74,7 @@ TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
         const std::uint64_t v = lv->read(s);
         if (v == 0) continue;
         ++reads[static_cast<std::size_t>(r)];
-        if (!whole(s)) ++torn[static_cast<std::size_t>(r)];
+        if (!s.whole()) ++torn[static_cast<std::size_t>(r)];
         if (v < last) ++backwards[static_cast<std::size_t>(r)];
         if (s.seq != v) ++mismatched[static_cast<std::size_t>(r)];
         last = v;
@@ -108,7 +83,7 @@ TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
     });
   }
   while (started.load() < kReaders) std::this_thread::yield();
-  for (std::uint64_t i = 1; i <= n; ++i) lv->write(make_state(i));
+  for (std::uint64_t i = 1; i <= n; ++i) lv->write(State::make(i));
   // Let every reader see the final value at least once before stopping them.
   while (true) {
     bool all = true;

@@ -9,36 +9,11 @@
 #include "stress_scale.hpp"
 
 using lfc::rt::SpscQueue;
-using lfc::rt::test::mix;
 using lfc::rt::test::scaled;
 
 namespace {
 
-struct Payload {
-  std::uint64_t seq = 0;
-  std::array<std::uint64_t, 3> words{};
-  std::uint64_t checksum = 0;
-};
-
-Payload make_payload(std::uint64_t seq) {
-  Payload p;
-  p.seq = seq;
-  p.checksum = seq;
-  for (std::size_t i = 0; i < p.words.size(); ++i) {
-    p.words[i] = mix(seq, i);
-    p.checksum ^= p.words[i];
-  }
-  return p;
-}
-
-bool intact(const Payload& p) {
-  std::uint64_t c = p.seq;
-  for (std::size_t i = 0; i < p.words.size(); ++i) {
-    if (p.words[i] != mix(p.seq, i)) return false;
-    c ^= p.words[i];
-  }
-  return c == p.checksum;
-}
+using Payload = lfc::rt::test::Checked<3>;
 
 static_assert(!std::is_copy_constructible_v<SpscQueue<int, 4>>);
 static_assert(!std::is_move_constructible_v<SpscQueue<int, 4>>);
@@ -105,7 +80,7 @@ TEST(SpscQueue, TwoThreadStressNoLossDuplicationOrReordering) {
   auto q = std::make_unique<SpscQueue<Payload, 64>>();
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < n; ++i) {
-      const Payload p = make_payload(i);
+      const Payload p = Payload::make(i);
       while (!q->try_push(p)) std::this_thread::yield();
     }
   });
@@ -118,7 +93,7 @@ TEST(SpscQueue, TwoThreadStressNoLossDuplicationOrReordering) {
       std::this_thread::yield();
       continue;
     }
-    if (!intact(p)) ++corrupt;
+    if (!p.whole()) ++corrupt;
     if (p.seq != expected) ++out_of_order;
     expected = p.seq + 1;
   }
