@@ -1,6 +1,7 @@
 // The issue's targets on the paper's three scenarios and the extra ones, determinism, the
 // unavoidable case, scenario-file errors with their exact messages, and the command line.
 
+#include "lfc/model/mixer.hpp"
 #include "lfc/scenario/runner.hpp"
 #include "lfc/scenario/scenario.hpp"
 
@@ -8,7 +9,10 @@
 
 #include "../model/error_of.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -93,6 +97,61 @@ TEST(Scenario, SummaryHasTheIssueKeys) {
   for (const char* k : {"\"min_clearance_m\"", "\"collision\"", "\"max_deviation_m\"", "\"rms_tracking_error_m\"",
                         "\"final_error_m\"", "\"realtime_factor\""}) {
     EXPECT_NE(j.find(k), std::string::npos) << k;
+  }
+}
+
+TEST(Scenario, NanAnywhereNeverReachesTheMotors) {
+  // The daemon's chain, LFC -> position -> attitude -> mixer, fed one NaN/inf input at a time:
+  // the stage that sees it rejects it and holds its output, the later stages run on that held
+  // value, so the motor commands stay finite and next to those of the last valid cycle.
+  const Scenario sc = Scenario::load(kRoot + "/config/scenarios/hover_moving_obstacle.yaml");
+  lfc::guidance::LfcGenerator lfc(sc.gains.lfc);
+  lfc::control::PositionController pos(sc.gains.position, sc.vehicle);
+  lfc::control::AttitudeController att(sc.gains.attitude, sc.vehicle);
+  lfc::model::Mixer mixer(sc.vehicle);
+  lfc::model::MixerOutput mix;
+  struct In {
+    lfc::guidance::TrajectorySample leader;
+    lfc::guidance::VehicleSample vehicle;
+    lfc::guidance::ObstacleState obstacle;
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  };
+  int rejected = 0;
+  auto count = [&](lfc::Status st) { rejected += st == lfc::Status::nonfinite_input ? 1 : 0; };
+  auto cycle = [&](const In& in) {
+    const lfc::guidance::ObstacleState obs[1] = {in.obstacle};
+    count(lfc.step(in.leader, in.vehicle, obs, 0.01));
+    const auto& r = lfc.output();
+    count(pos.update({r.pos_W_m, r.vel_W_mps, r.acc_W_mps2, 0.0}, in.vehicle.pos_W_m, in.vehicle.vel_W_mps, 0.01));
+    count(att.update(in.q, in.omega, pos.output().q_WB_desired, 0.002));
+    count(mixer.mix(pos.output().thrust_N, att.torque_B_Nm(), mix));
+    return mix.command;
+  };
+  In good;
+  good.leader.pos_W_m = {0, 0, 1.5};
+  good.vehicle = {{0.05, 0, 1.45}, {0.01, 0, 0}};
+  good.obstacle = sc.obstacles[0].sample(15.0);
+  const auto valid = cycle(good);
+  ASSERT_EQ(rejected, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::function<void(In&)>> poison = {
+      [&](In& i) { i.leader.pos_W_m.x() = nan; },  [&](In& i) { i.leader.vel_W_mps.y() = inf; },
+      [&](In& i) { i.leader.acc_W_mps2.z() = nan; }, [&](In& i) { i.vehicle.pos_W_m.z() = nan; },
+      [&](In& i) { i.vehicle.vel_W_mps.x() = -inf; }, [&](In& i) { i.obstacle.pos_W_m.y() = nan; },
+      [&](In& i) { i.obstacle.radius_m = nan; },      [&](In& i) { i.q.w() = nan; },
+      [&](In& i) { i.omega.x() = inf; }};
+  for (std::size_t k = 0; k < poison.size(); ++k) {
+    In bad = good;
+    poison[k](bad);
+    rejected = 0;
+    const auto cmd = cycle(bad);
+    EXPECT_GE(rejected, 1) << "input " << k << " was not rejected by the stage that reads it";
+    for (std::size_t m = 0; m < cmd.size(); ++m) {
+      EXPECT_TRUE(std::isfinite(cmd[m])) << "input " << k;
+      EXPECT_NEAR(cmd[m], valid[m], 0.02) << "input " << k;
+    }
   }
 }
 
