@@ -128,6 +128,12 @@ bool is_rejection(Reason r) noexcept {
   return static_cast<std::uint8_t>(r) >= static_cast<std::uint8_t>(Reason::kRejectNotDisarmed);
 }
 
+bool is_failsafe(Reason r) noexcept {
+  const auto v = static_cast<std::uint8_t>(r);
+  return v >= static_cast<std::uint8_t>(Reason::kMocapStale) &&
+         v <= static_cast<std::uint8_t>(Reason::kGeofenceHoldElapsed);
+}
+
 StateMachine::StateMachine(const Config& config) : cfg_(config) {
   require(positive(cfg_.mocap_stale_ms), "mocap_stale_ms", "must be > 0");
   require(positive(cfg_.mocap_lost_ms) && cfg_.mocap_lost_ms > cfg_.mocap_stale_ms, "mocap_lost_ms",

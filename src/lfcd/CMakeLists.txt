@@ -8,3 +8,26 @@ add_library(lfc::lfcd_core ALIAS lfc_lfcd_core)
 target_include_directories(lfc_lfcd_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(lfc_lfcd_core PUBLIC lfc::common lfc::flight)
 lfc_target_warnings(lfc_lfcd_core)
+
+# The daemon: its threads (src/lfcd/threads/<stage>/), its non-RT I/O (src/lfcd/io/) and the
+# composition root (main.cpp). Needs every I/O component.
+if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenario)
+  add_library(lfc_lfcd
+    daemon_config.cpp
+    threads/mocap_input/mocap_input.cpp
+    threads/reference_generator/reference_generator.cpp
+    threads/position_loop/position_loop.cpp
+    threads/can_interface/can_interface.cpp
+    io/command_io.cpp
+    io/telemetry.cpp
+  )
+  add_library(lfc::lfcd ALIAS lfc_lfcd)
+  target_include_directories(lfc_lfcd PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(lfc_lfcd PUBLIC lfc::lfcd_core lfc::rt lfc::dds lfc::can lfc::scenario lfc::control
+                                        lfc::guidance lfc::model spdlog::spdlog Threads::Threads)
+  lfc_target_warnings(lfc_lfcd)
+
+  add_executable(lfcd main.cpp)
+  target_link_libraries(lfcd PRIVATE lfc::lfcd lfc::rt_alloc_guard)
+  lfc_target_warnings(lfcd)
+endif()

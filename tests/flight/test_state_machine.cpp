@@ -618,6 +618,13 @@ TEST_F(FlightTest, ArmClearsThePreviousFailsafe) {
   EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
 }
 
+TEST(FlightNames, FailsafeReasonsAreClassified) {
+  EXPECT_TRUE(is_failsafe(Reason::kMocapStale));
+  EXPECT_TRUE(is_failsafe(Reason::kGeofenceHoldElapsed));
+  EXPECT_FALSE(is_failsafe(Reason::kLanded));
+  EXPECT_FALSE(is_failsafe(Reason::kRejectNotArmed));
+}
+
 TEST(FlightNames, EveryReasonHasADistinctText) {
   std::set<std::string> seen;
   for (int r = 0; r <= static_cast<int>(Reason::kRejectUnknownCommand); ++r) {

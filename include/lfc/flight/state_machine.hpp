@@ -119,6 +119,8 @@ const char* to_string(Failsafe f) noexcept;
 const char* to_string(Reason r) noexcept;
 /// True for the kReject* reasons.
 bool is_rejection(Reason r) noexcept;
+/// True for the failsafe reasons (kMocapStale .. kGeofenceHoldElapsed).
+bool is_failsafe(Reason r) noexcept;
 
 enum class EscFailureAction : std::uint8_t { kLand, kStop };
 

@@ -1,6 +1,6 @@
 #pragma once
-// lfc::lfcd::DaemonConfig: everything lfcd reads from config/lfcd.yaml, validated once at
-// start-up. config/lfcd.yaml documents every key with its unit; this header is the schema.
+// lfcd's own configuration sections (flight, can, telemetry) of config/lfcd.yaml; the whole
+// file is lfc/lfcd/daemon_config.hpp. config/lfcd.yaml documents every key with its unit.
 //
 // A bad file ends in lfc::config::ConfigError "file:line: key.path: reason" (unknown keys are
 // errors too); lfcd prints it and exits with status 2. Not RT-safe (allocates, throws).
@@ -38,18 +38,6 @@ struct CanConfig {
 struct TelemetryConfig {
   double rate_hz = 20.0;        ///< odom, reference, setpoint, mode, health publication rate
   double stats_log_period_s = 10.0;  ///< a one-line thread statistics log every so often
-};
-
-/// The whole daemon configuration. Sections owned by other components are parsed by their own
-/// from_section() functions and stored here as the raw Section until the daemon builds them.
-struct DaemonConfig {
-  std::string file;
-  OutputMode output_mode = OutputMode::kAttitude;
-  flight::Config flight;
-  flight::LevelDescent::Config descent;
-  CanConfig can;
-  TelemetryConfig telemetry;
-  std::string stats_file;  ///< "" = none; written at exit (JSON: deadline misses, latencies)
 };
 
 /// Parsers of the daemon's own sections (each calls finish() on its section).

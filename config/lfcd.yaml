@@ -1,0 +1,126 @@
+# lfcd: the companion-computer flight daemon. Every key, its unit and its default.
+# Units are in the key names: _ms milliseconds, _us microseconds, _s seconds, _hz hertz,
+# _m metres, _mps metres per second. Unknown keys are errors; a bad value stops lfcd at start
+# with "file:line: key: reason" and exit status 2.
+
+# What the CAN interface sends:
+#   attitude: lfc.AttitudeSetpoint (DSDL 20000) to the flight controller's onboard attitude
+#             loop, as in the paper (position loop here, attitude loop on the vehicle);
+#   motors:   lfcd runs the attitude loop itself from ahrs.Solution and sends esc.RawCommand.
+output_mode: attitude
+
+# The mission flown in MISSION: a scenario file (config/sim-scenarios/<name>.yaml or a path).
+# From it: the reference trajectory (the virtual leader), duration_s (then HOLD), the vehicle
+# (config/vehicles) and the gains (config/gains: position, attitude and lfc sections).
+mission: experiment_arc
+# vehicle: quad_249g      # optional: overrides the mission's vehicle
+# gains: default          # optional: overrides the mission's gains
+
+# The four real-time threads (lfc::rt ThreadConfig): name (<= 15 chars), priority (0 =
+# SCHED_OTHER, 1..99 SCHED_FIFO), cpus ([] = any), mode (event: woken by the previous stage;
+# periodic), period_us (the expected input period / release period), deadline_us (cycle end
+# after wake-up; default = period), event_timeout_us (run anyway after this long without input;
+# default 2 x period), miss_fault_after / miss_clear_after (consecutive misses raising / clearing
+# the deadline fault), stack_kib, prefault_kib, lock_memory.
+# The chain is event-driven: a mocap sample wakes mocap_input, which wakes the reference
+# generator, which wakes the position loop, which wakes the CAN interface. Priorities rise
+# toward the bus so a stage never waits behind the one that feeds it. Modest SCHED_FIFO
+# priorities (below the kernel's threaded IRQs at 50) leave the machine usable on one CPU.
+threads:
+  mocap_input:
+    name: lfc-mocap
+    priority: 20
+    cpus: []
+    mode: event
+    period_us: 10000          # mocap at 100 Hz
+    deadline_us: 4000         # DDS wake-up to hand-over
+    event_timeout_us: 20000   # the WaitSet timeout
+  reference_generator:
+    name: lfc-ref
+    priority: 22
+    cpus: []
+    mode: event
+    period_us: 10000
+    deadline_us: 4000
+    event_timeout_us: 20000   # without mocap the state machine still runs at 50 Hz (failsafes)
+  position_loop:
+    name: lfc-pos
+    priority: 24
+    cpus: []
+    mode: event
+    period_us: 10000
+    deadline_us: 4000
+    event_timeout_us: 30000
+  can_interface:
+    name: lfc-can
+    priority: 26
+    cpus: []
+    mode: event               # attitude mode: event; motors mode: periodic, period_us <= 2500
+    period_us: 10000
+    deadline_us: 4000
+    event_timeout_us: 20000   # keeps setpoints flowing (FC timeout 200 ms) when nothing new comes
+
+# The flight state machine and failsafes (defaults from docs field numbers).
+flight:
+  mocap_stale_ms: 100         # older: attitude level, descend on the hover-thrust estimate
+  mocap_lost_ms: 500          # older: blind controlled descent to landing (ArduPilot ext-nav 500 ms)
+  mocap_min_rate_hz: 80       # arming needs the mocap rate in [min, max] (Crazyswarm2 80-120 Hz)
+  mocap_max_rate_hz: 120
+  takeoff_height_m: 1.2       # above the ground point captured at takeoff (the paper's 1.2 m)
+  takeoff_tolerance_m: 0.05   # TAKEOFF -> HOLD within this of the takeoff height
+  land_speed_mps: 0.3         # LAND descent rate of the reference
+  landed_height_m: 0.05       # landed: this close to the ground ...
+  landed_speed_mps: 0.15      # ... slower than this ...
+  landed_time_s: 0.5          # ... for this long -> DISARMED
+  blind_descent_speed_mps: 0.3   # blind (no mocap) sink rate, and the time-to-ground estimate
+  blind_landing_margin_s: 2.0    # keep descending this long past the estimated touchdown
+  blind_descent:
+    speed_gain_per_s: 2.0     # convergence of the dead-reckoned sink rate
+    min_thrust_ratio: 0.8     # thrust bounds, as fractions of the hover estimate
+    max_thrust_ratio: 1.1
+  esc_failure_action: land    # land | stop: what an ESC offline or failing in flight does
+  deadline_miss_limit: 5      # more deadline misses than this within the window -> LAND
+  deadline_window_s: 1.0
+  geofence:                   # box in the mocap frame W (ENU), m
+    min_m: [-3.0, -3.0, -0.5]
+    max_m: [3.0, 3.0, 2.5]
+    hold_s: 2.0               # hold at the fence this long, then land
+
+# The reference generator outside MISSION.
+reference:
+  takeoff_speed_mps: 0.5      # climb rate of the TAKEOFF reference
+  yaw_rad: 0.0                # heading held (ENU, from +x)
+  hover_filter_s: 1.0         # time constant of the hover-thrust estimate (blind descent)
+
+# DroneCAN on SocketCAN.
+can:
+  interface: vcan0            # can0 on the vehicle (systemd/network/80-lfc-can0.network: 1 Mbit/s)
+  node_id: 100                # lfcd's node ID (1..127)
+  fc_node_id: 10              # the flight controller (ahrs.Solution, onboard attitude loop)
+  esc_node_ids: [20, 21, 22, 23]  # ESC i reports esc_index i
+  command_priority: 0         # AttitudeSetpoint / RawCommand priority (0 = highest, as PX4)
+  ahrs_timeout_ms: 100        # ahrs.Solution older than this: attitude controller offline
+  node_offline_ms: 3000       # NodeStatus silence: node offline (DroneCAN spec)
+  esc_status_timeout_ms: 1200 # esc.Status older than this: ESC offline (PX4)
+  esc_max_error_increase: 10  # ESC error_count growing faster than this per second: unhealthy
+  idle_command: 0.05          # motor command fraction while ARMED on the ground
+
+telemetry:
+  rate_hz: 20                 # odom, reference, setpoint; mode on change and at 1 Hz; health at 2 Hz
+  stats_log_period_s: 10      # one log line per thread with its deadline statistics
+
+# DDS (lfc/dds/config.hpp): domain, QoS profile file, topic names, the mocap input chain.
+dds:
+  domain_id: 0
+  topic_prefix: rt/lfc
+  mocap:
+    topic: rt/vrpn_mocap/lfc1/pose
+    input_frame: enu          # enu (ROS) | ned
+    stamp_mode: synced        # capture stamps on a synchronised clock (same host in SIL)
+    max_age_ms: 100           # older at arrival: rejected as stale
+    max_jump_m: 0.2           # implausible jumps are rejected
+    latency_compensation: true
+
+# JSON statistics written at exit ("" = none): deadline misses, mocap-to-CAN latency, mission
+# tracking figures, allocation-guard violations.
+stats_file: ""

@@ -1,0 +1,75 @@
+#include "lfc/lfcd/daemon_config.hpp"
+
+#include <stdexcept>
+
+namespace lfc::lfcd {
+
+namespace {
+
+using config::Range;
+using config::Section;
+
+rt::ThreadConfig thread_config(const Section& threads, const std::string& key, rt::RunMode required_mode,
+                               bool check_mode) {
+  const Section s = threads.section(key);
+  rt::ThreadConfig t = rt::ThreadConfig::from_section(s);
+  if (check_mode && t.mode != required_mode) {
+    throw s.error("mode", std::string("must be ") + (required_mode == rt::RunMode::kEvent ? "event" : "periodic") +
+                              " for this thread");
+  }
+  return t;
+}
+
+}  // namespace
+
+DaemonConfig DaemonConfig::from_section(const Section& root) {
+  DaemonConfig c;
+  c.file = root.file();
+  c.output_mode = root.choice("output_mode", {"attitude", "motors"}) == "motors" ? OutputMode::kMotors
+                                                                                 : OutputMode::kAttitude;
+  const std::string mission_path =
+      config::resolve_named_file(root.text("mission"), std::string(LFC_SOURCE_DIR) + "/config/sim-scenarios",
+                                 root.file(), "mission");
+  const scenario::Scenario sc = scenario::Scenario::load(mission_path);
+  c.mission_name = sc.name;
+  c.mission = sc.reference;
+  c.mission_duration_s = sc.duration_s;
+  c.vehicle = root.has("vehicle") ? model::VehicleParams::load(config::resolve_named_file(
+                                        root.text("vehicle"), std::string(LFC_SOURCE_DIR) + "/config/vehicles",
+                                        root.file(), "vehicle"))
+                                  : sc.vehicle;
+  c.gains = root.has("gains") ? scenario::GainSet::load(root.text("gains"), root.file(), "gains") : sc.gains;
+
+  const Section threads = root.section("threads");
+  c.mocap_thread = thread_config(threads, "mocap_input", rt::RunMode::kEvent, true);
+  c.reference_thread = thread_config(threads, "reference_generator", rt::RunMode::kEvent, true);
+  c.position_thread = thread_config(threads, "position_loop", rt::RunMode::kEvent, true);
+  c.can_thread = thread_config(threads, "can_interface",
+                               c.output_mode == OutputMode::kMotors ? rt::RunMode::kPeriodic : rt::RunMode::kEvent,
+                               true);
+  if (c.output_mode == OutputMode::kMotors && c.can_thread.period_ns > 2'500'000) {
+    throw threads.section("can_interface").error("period_us", "motors mode runs the attitude loop here: at most 2500 us (400 Hz)");
+  }
+  threads.finish();
+
+  const Section flight_section = root.has("flight") ? root.section("flight") : Section::load_string("{}", root.file());
+  c.flight = flight_config_from_section(flight_section);
+  c.descent = descent_config_from_section(flight_section, c.vehicle.mass_kg);
+  c.can = root.has("can") ? can_config_from_section(root.section("can")) : CanConfig{};
+  c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
+  if (root.has("reference")) {
+    const Section r = root.section("reference");
+    c.reference.takeoff_speed_mps = r.number("takeoff_speed_mps", c.reference.takeoff_speed_mps, Range{0.05, 3});
+    c.reference.yaw_rad = r.number("yaw_rad", c.reference.yaw_rad, Range{-3.15, 3.15});
+    c.reference.hover_filter_s = r.number("hover_filter_s", c.reference.hover_filter_s, Range{0.05, 30});
+    r.finish();
+  }
+  c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
+  c.stats_file = root.text("stats_file", "");
+  root.finish();
+  return c;
+}
+
+DaemonConfig DaemonConfig::load(const std::string& path) { return from_section(Section::load_file(path)); }
+
+}  // namespace lfc::lfcd

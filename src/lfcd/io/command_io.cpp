@@ -1,0 +1,104 @@
+#include "command_io.hpp"
+
+#include "lfc/dds/conversions.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace lfc::lfcd {
+
+CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands,
+                     AnswerQueue& answers, rt::LatestValue<ObstacleBuffer>& obstacles,
+                     rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
+    : commands_in_(participant, config.dds.topics, dds::CommandLimits{}),
+      obstacles_in_(participant, config.dds.topics.obstacles, dds::QosClass::Stream),
+      commands_(commands),
+      answers_(answers),
+      obstacles_(obstacles),
+      override_(override_out),
+      can_wake_(can_wake) {
+  override_.write(ov_);
+}
+
+CommandIo::~CommandIo() { stop(); }
+
+void CommandIo::start() { thread_ = std::thread([this] { loop(); }); }
+
+void CommandIo::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void CommandIo::set_shutdown() noexcept {
+  // Written from the supervisor; the loop copies it into every override it writes afterwards.
+  shutdown_.store(true);
+}
+
+void CommandIo::poll_obstacles() {
+  eprosima::fastdds::dds::SampleInfo info;
+  while (obstacles_in_.take(obstacle_msg_, info)) {
+    if (!info.valid_data) continue;
+    dds::ObstacleSet set;
+    const char* why = dds::obstacles_from_msg(obstacle_msg_, set);
+    if (why != nullptr) {
+      if (bad_obstacles_++ % 50 == 0) spdlog::warn("obstacles: array ignored: {} ({} so far)", why, bad_obstacles_);
+      continue;
+    }
+    ObstacleBuffer b;
+    b.stamp_ns = set.stamp_ns;
+    for (std::size_t i = 0; i < set.count && i < kMaxObstacles; ++i) {
+      const dds::ObstacleState& o = set.items[i];
+      ObstacleBuffer::Item& it = b.items[b.count++];
+      it.pos_W_m = arr(o.pos_W_m);
+      it.vel_W_mps = arr(o.vel_W_mps);
+      it.radius_m = o.radius_m;
+      it.zone_radius_m = o.detection_radius_m;
+      it.half_height_m = o.shape == dds::ObstacleShape::Cylinder ? 0.5 * o.height_m : 0.0;
+    }
+    obstacles_.write(b);
+  }
+}
+
+void CommandIo::loop() {
+  while (!stop_.load()) {
+    if (shutdown_.load() && !ov_.shutdown) {
+      ov_.shutdown = true;
+      override_.write(ov_);
+      can_wake_.signal();
+    }
+    dds::CommandRequest req;
+    while (commands_in_.poll(req)) {
+      spdlog::info("command {} (id {})", dds::to_string(req.kind), req.request_id);
+      if (req.kind == dds::CommandKind::Kill) {
+        ov_.kill = true;
+        override_.write(ov_);
+        can_wake_.signal();  // stop frames go out now, not at the next mocap sample
+      }
+      if (!commands_.try_push(req)) {
+        commands_in_.ack(req, false, "rejected: command queue full");
+        spdlog::warn("command {} (id {}) rejected: command queue full", dds::to_string(req.kind), req.request_id);
+      }
+    }
+    while (CommandAnswer* a = answers_.front()) {
+      dds::CommandRequest r;
+      r.request_id = a->request_id;
+      r.raw_kind = a->raw_kind;
+      commands_in_.ack(r, a->accepted, a->reason);
+      if (a->accepted) {
+        spdlog::info("command id {} accepted: {}", a->request_id, a->reason);
+      } else {
+        spdlog::warn("command id {} {}", a->request_id, a->reason);
+      }
+      if (a->accepted && a->raw_kind == static_cast<std::uint8_t>(dds::CommandKind::Disarm) && ov_.kill) {
+        ov_.kill = false;  // KILLED -> DISARMED: the operator reset the kill
+        override_.write(ov_);
+      }
+      answers_.pop();
+    }
+    poll_obstacles();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+}  // namespace lfc::lfcd

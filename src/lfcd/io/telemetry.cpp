@@ -1,0 +1,174 @@
+#include "telemetry.hpp"
+
+#include "lfc/common/clock.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace lfc::lfcd {
+
+namespace {
+
+dds::FlightModeKind mode_of(flight::State s, flight::Failsafe f) {
+  switch (s) {
+    case flight::State::kDisarmed: return dds::FlightModeKind::Disarmed;
+    case flight::State::kArmed: return dds::FlightModeKind::Armed;
+    case flight::State::kTakeoff: return dds::FlightModeKind::Takeoff;
+    case flight::State::kHold: return f == flight::Failsafe::kNone ? dds::FlightModeKind::Hover : dds::FlightModeKind::Failsafe;
+    case flight::State::kMission: return dds::FlightModeKind::Trajectory;
+    case flight::State::kLand: return f == flight::Failsafe::kNone ? dds::FlightModeKind::Landing : dds::FlightModeKind::Failsafe;
+    case flight::State::kKilled: return dds::FlightModeKind::Killed;
+  }
+  return dds::FlightModeKind::Failsafe;
+}
+
+}  // namespace
+
+Telemetry::Telemetry(dds::Participant& participant, const DaemonConfig& config, Sources sources)
+    : cfg_(config), src_(std::move(sources)), pub_(participant, config.dds) {}
+
+Telemetry::~Telemetry() { stop(); }
+
+void Telemetry::start() { thread_ = std::thread([this] { loop(); }); }
+
+void Telemetry::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void Telemetry::publish_mode(const ReferenceState& r, flight::Reason reason) {
+  dds::FlightModeOut m;
+  m.stamp_ns = mono_now_ns();
+  m.mode = mode_of(r.state, r.failsafe);
+  m.reason.assign(flight::to_string(reason));
+  pub_.publish(m);
+}
+
+void Telemetry::flush() {
+  ReferenceState r;
+  (void)src_.reference.read(r);
+  while (flight::Transition* t = src_.transitions.front()) {
+    if (t->from == t->to) {
+      spdlog::warn("{}: {}", flight::to_string(t->to), flight::to_string(t->reason));
+    } else if (flight::is_failsafe(t->reason)) {
+      spdlog::warn("transition {} -> {}: {}", flight::to_string(t->from), flight::to_string(t->to),
+                   flight::to_string(t->reason));
+    } else {
+      spdlog::info("transition {} -> {}: {}", flight::to_string(t->from), flight::to_string(t->to),
+                   flight::to_string(t->reason));
+    }
+    ReferenceState shown = r;
+    shown.state = t->to;
+    publish_mode(shown, t->reason);
+    last_state_.store(t->to);
+    src_.transitions.pop();
+  }
+}
+
+void Telemetry::publish_health(std::int64_t now_ns) {
+  dds::HealthOut h;
+  h.stamp_ns = now_ns;
+  for (const rt::ThreadMonitor* m : src_.monitors) {
+    if (h.thread_count >= h.threads.size()) break;
+    const rt::ThreadStats s = m->snapshot();
+    dds::ThreadStatsOut& t = h.threads[h.thread_count++];
+    t.name.assign(m->config().name);
+    t.period_s = static_cast<double>(m->config().period_ns) * 1e-9;
+    t.cycles = s.cycles;
+    t.deadline_misses = s.missed_deadlines;
+    t.wakeup_latency_mean_us = static_cast<double>(s.wake_latency.mean_ns) * 1e-3;
+    t.wakeup_latency_max_us = static_cast<double>(s.wake_latency.max_ns) * 1e-3;
+    t.exec_time_max_us = static_cast<double>(s.exec_time.max_ns) * 1e-3;
+    t.faults = s.faults;
+    h.faults |= s.faults;
+  }
+  BusHealth b;
+  if (src_.bus.read(b) > 0) {
+    for (std::size_t i = 0; i < b.esc_count && i < h.escs.size(); ++i) {
+      dds::EscOut& e = h.escs[h.esc_count++];
+      e.esc_index = static_cast<std::uint8_t>(i);
+      e.error_count = b.escs[i].error_count;
+      e.voltage_V = b.escs[i].voltage_V;
+      e.current_A = b.escs[i].current_A;
+      e.temperature_K = b.escs[i].temperature_K;
+      e.rpm = b.escs[i].rpm;
+      e.power_rating_pct = b.escs[i].power_rating_pct;
+      e.age_s = static_cast<double>(b.escs[i].age_ns) * 1e-9;
+      e.online = b.escs[i].online;
+    }
+    dds::CanNodeOut& fc = h.can_nodes[h.can_node_count++];
+    fc.node_id = cfg_.can.fc_node_id;
+    fc.health = b.fc_health;
+    fc.online = b.fc_node_online;
+    fc.age_s = static_cast<double>(b.ahrs_age_ns) * 1e-9;
+  }
+  const auto& c = src_.mocap_reader.processor().counters();
+  h.mocap.received = c.received.load();
+  h.mocap.accepted = c.accepted.load();
+  h.mocap.rejected_nan = c.rejected_nan.load();
+  h.mocap.rejected_stale = c.rejected_stale.load();
+  h.mocap.rejected_out_of_order = c.rejected_out_of_order.load();
+  h.mocap.rejected_jump = c.rejected_jump.load();
+  h.mocap.rejected_future = c.rejected_future.load();
+  MocapState m;
+  if (src_.mocap.read(m) > 0) {
+    h.mocap.rate_hz = m.rate_hz;
+    h.mocap.age_ms = static_cast<double>(now_ns - m.receive_ns) * 1e-6;
+  }
+  if (h.faults != 0) h.fault_text.assign(rt::fault_names(h.faults));
+  pub_.publish(h);
+}
+
+void Telemetry::loop() {
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / cfg_.telemetry.rate_hz));
+  std::int64_t next_health = 0, next_mode = 0;
+  while (!stop_.load()) {
+    const std::int64_t now = mono_now_ns();
+    flush();
+    MocapState m;
+    if (src_.mocap.read(m) > 0) {
+      dds::StateOut s;
+      s.stamp_ns = m.valid_at_ns;
+      s.pos_W_m = eig(m.pos_W_m);
+      s.vel_W_mps = eig(m.vel_W_mps);
+      s.q_WB = eigq(m.q_WB);
+      pub_.publish(s);
+    }
+    ReferenceState r;
+    if (src_.reference.read(r) > 0) {
+      dds::ReferenceOut o;
+      o.stamp_ns = r.stamp_ns;
+      o.pos_W_m = eig(r.pos_W_m);
+      o.vel_W_mps = eig(r.vel_W_mps);
+      o.acc_W_mps2 = eig(r.acc_W_mps2);
+      o.yaw_rad = r.yaw_rad;
+      o.ideal_pos_W_m = eig(r.ideal_pos_W_m);
+      o.ideal_vel_W_mps = eig(r.ideal_vel_W_mps);
+      o.obstacle_vel_W_mps = eig(r.obstacle_vel_W_mps);
+      o.obstacles_in_zone = r.obstacles_in_zone;
+      pub_.publish(o);
+      if (now >= next_mode) {
+        next_mode = now + 1'000'000'000;
+        publish_mode(r, r.last_reason);
+      }
+    }
+    AttitudeCommand c;
+    if (src_.command.read(c) > 0) {
+      dds::SetpointOut sp;
+      sp.stamp_ns = c.stamp_ns;
+      sp.thrust_N = c.thrust_N;
+      sp.q_WB_des = eigq(c.q_WB_des);
+      sp.force_W_N = eig(c.force_W_N);
+      sp.saturated = c.saturated;
+      pub_.publish(sp);
+    }
+    if (now >= next_health) {
+      next_health = now + 500'000'000;
+      publish_health(now);
+    }
+    std::this_thread::sleep_for(period);
+  }
+}
+
+}  // namespace lfc::lfcd

@@ -1,0 +1,63 @@
+#pragma once
+// lfcd's fourth RT thread: the DroneCAN interface (lfc::can::DroneCanNode on SocketCAN).
+//
+// output_mode attitude: event mode, woken by each AttitudeCommand (and by a kill); its timeout
+//   keeps lfc.AttitudeSetpoint flowing when nothing new arrives. Sends the setpoint, or the
+//   explicit stop (a disarmed setpoint) when disarmed, killed or shutting down.
+// output_mode motors: periodic (>= 400 Hz): runs lfc::control::AttitudeController on the latest
+//   ahrs.Solution toward the commanded attitude, mixes (lfc::model::Mixer) and sends
+//   esc.RawCommand; the explicit stop is a RawCommand of zeros.
+// Every cycle it also processes received frames (NodeStatus, esc.Status, ahrs.Solution) and
+// publishes BusHealth, and records the mocap-to-CAN latency (DDS receive of the sample at the
+// head of the chain to the CAN write of the command it produced) in a histogram.
+//
+// Threading: cycle() on the RT thread only; latency() from any thread. After the thread is
+// joined, send_stop() may be called from the composition root for the final stop frames.
+// RT-safe: no allocation, locks or I/O beyond the socket's system calls.
+
+#include "lfc/can/node.hpp"
+#include "lfc/control/attitude_controller.hpp"
+#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/shared_state.hpp"
+#include "lfc/model/mixer.hpp"
+#include "lfc/rt/histogram.hpp"
+#include "lfc/rt/latest_value.hpp"
+#include "lfc/rt/thread.hpp"
+
+namespace lfc::lfcd {
+
+class CanInterface {
+ public:
+  CanInterface(const DaemonConfig& config, can::DroneCanNode& node, rt::LatestValue<AttitudeCommand>& commands,
+               rt::LatestValue<OutputOverride>& override_in, rt::LatestValue<BusHealth>& health_out);
+  void cycle(rt::CycleContext& ctx) noexcept;
+  /// The explicit stop for every motor. RT-safe.
+  void send_stop() noexcept;
+
+  [[nodiscard]] const rt::LatencyHistogram& latency() const noexcept { return latency_; }
+  [[nodiscard]] std::uint64_t stops_sent() const noexcept { return stops_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t commands_sent() const noexcept { return sent_.load(std::memory_order_relaxed); }
+
+ private:
+  void update_health(std::int64_t now_ns) noexcept;
+  bool send_motors(const AttitudeCommand& c, double dt_s) noexcept;
+
+  const DaemonConfig& cfg_;
+  can::DroneCanNode& node_;
+  rt::LatestValue<AttitudeCommand>& commands_;
+  rt::LatestValue<OutputOverride>& override_;
+  rt::LatestValue<BusHealth>& health_;
+  control::AttitudeController attitude_;
+  model::Mixer mixer_;
+  model::MixerOutput mix_{};
+  rt::LatencyHistogram latency_;
+  std::atomic<std::uint64_t> stops_{0};
+  std::atomic<std::uint64_t> sent_{0};
+  std::uint64_t last_seq_ = 0;
+  std::int64_t last_cycle_ns_ = 0;
+  std::array<std::uint32_t, kMaxEscs> err_base_{};
+  std::int64_t err_window_start_ns_ = 0;
+  bool errors_growing_ = false;
+};
+
+}  // namespace lfc::lfcd
