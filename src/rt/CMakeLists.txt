@@ -5,6 +5,7 @@ add_library(lfc_rt
   deadline_monitor.cpp
   event.cpp
   histogram.cpp
+  monitor_board.cpp
   rt_log.cpp
   thread.cpp
 )

@@ -3,10 +3,13 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "lfc/rt/deadline_monitor.hpp"
 #include "lfc/rt/histogram.hpp"
+#include "lfc/rt/monitor_board.hpp"
 #include "stress_scale.hpp"
 
 using lfc::rt::CycleSample;
@@ -237,4 +240,49 @@ TEST(ThreadMonitorConcurrency, SnapshotsWhileRecordingAreMonotonicAndFinalIsExac
   EXPECT_EQ(st.missed_deadlines, n / 100);
   EXPECT_EQ(st.overruns, n / 100);
   EXPECT_EQ(st.exec_time.count, n);
+}
+
+TEST(MonitorBoard, CombinesEveryThreadsFaultsIntoOneWord) {
+  FakeClock clock;
+  MonitorConfig a;
+  a.name = "pos";
+  a.period_ns = kMs;
+  a.miss_fault_after = 1;
+  MonitorConfig b = a;
+  b.name = "att";
+  ThreadMonitor pos(a, clock);
+  ThreadMonitor att(b, clock);
+  lfc::rt::MonitorBoard board;
+  EXPECT_EQ(board.add(pos), 0u);
+  EXPECT_EQ(board.add(att), 1u);
+  EXPECT_EQ(board.poll(), 0u);
+
+  CycleSample late;
+  late.planned_ns = 0;
+  late.woke_ns = 0;
+  late.end_ns = 2 * kMs;
+  att.record(late);
+  clock.set_ns(2 * kMs);
+  EXPECT_EQ(board.poll(), lfc::rt::MonitorBoard::bit(1, Fault::kDeadlineMiss));
+  clock.set_ns(8 * kMs);  // pos never ran: stalled after 5 periods; att's last cycle ended at 2 ms
+  const std::uint64_t word = board.poll();
+  EXPECT_EQ(word, lfc::rt::MonitorBoard::bit(0, Fault::kStalled) | lfc::rt::MonitorBoard::bit(1, Fault::kDeadlineMiss) |
+                      lfc::rt::MonitorBoard::bit(1, Fault::kStalled));
+  EXPECT_EQ(board.describe(word), "pos:stalled att:deadline_miss,stalled");
+  EXPECT_EQ(board.faults(), word);
+}
+
+TEST(MonitorBoard, RefusesMoreThanItsCapacity) {
+  FakeClock clock;
+  MonitorConfig c;
+  c.name = "t";
+  c.period_ns = kMs;
+  std::vector<std::unique_ptr<ThreadMonitor>> monitors;
+  lfc::rt::MonitorBoard board;
+  for (std::size_t i = 0; i < lfc::rt::MonitorBoard::kMaxThreads; ++i) {
+    monitors.push_back(std::make_unique<ThreadMonitor>(c, clock));
+    board.add(*monitors.back());
+  }
+  ThreadMonitor extra(c, clock);
+  EXPECT_THROW(board.add(extra), std::length_error);
 }

@@ -87,7 +87,8 @@ struct CycleContext {
   std::int64_t input_stamp_ns = kNoInput;
 };
 
-/// The cycle body. Called on the RT thread; must be RT-safe. The std::function is built at
+/// The cycle body. Called on the RT thread; must be RT-safe and must not throw (the loop is
+/// noexcept: an escaping exception terminates the process). The std::function is built at
 /// start-up; calling it does not allocate.
 using CycleBody = std::function<void(CycleContext&)>;
 
