@@ -8,8 +8,11 @@
                                            sample matters; a retransmission would arrive late)
     lfc_state_writer / lfc_state_reader    flight mode, health: reliable, transient local,
                                            keep last 1 (a late joiner gets the current value)
-    lfc_command_writer / lfc_command_reader  commands and acks: reliable, volatile, keep last 16
-                                           (no command may be lost; none replayed to a late joiner)
+    lfc_command_writer / lfc_command_reader  commands and acks: reliable, keep last 16; the writer
+                                           keeps its last 16 (transient local) but the reader is
+                                           volatile, so the daemon never replays old commands; a
+                                           tool that asks for transient local acks (lfc-topic pub)
+                                           still gets an ack written before its reader matched
   Reader/writer compatibility: a best-effort reader matches any writer, so the mocap reader takes
   poses from reliable ROS 2 publishers too; a reliable reader (ros2 topic echo's default) does
   not match a best-effort writer - use "ros2 topic echo - -qos-reliability best_effort".
@@ -102,7 +105,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
     </data_writer>

@@ -14,10 +14,28 @@ CommandSubscriber::CommandSubscriber(Participant& p, const TopicNames& topics, c
 
 fdds::StatusCondition& CommandSubscriber::condition() noexcept { return reader_.get()->get_statuscondition(); }
 
+CommandSubscriber::Seen* CommandSubscriber::find_seen(const fdds::InstanceHandle_t& sender, std::uint32_t request_id) {
+  for (auto& s : seen_) {
+    if (s.request_id == request_id && s.sender == sender && s.sender.isDefined()) return &s;
+  }
+  return nullptr;
+}
+
 bool CommandSubscriber::poll(CommandRequest& out) {
   while (reader_.take(sample_, info_)) {
     ++received_;
     CommandRequest c = command_from_msg(sample_, lfc::mono_now_ns());
+    if (Seen* s = find_seen(info_.publication_handle, c.request_id)) {
+      ++duplicates_;
+      if (s->acked) {
+        to_msg(s->ack, ack_);
+        ack_writer_.write(ack_);
+      }
+      continue;
+    }
+    Seen& slot = seen_[seen_next_];
+    seen_next_ = (seen_next_ + 1) % seen_.size();
+    slot = Seen{info_.publication_handle, c.request_id, false, {}};
     FixedText<129> reason;
     if (validator_.validate(c, reason)) {
       out = c;
@@ -35,6 +53,13 @@ bool CommandSubscriber::ack(const CommandRequest& c, bool accepted, std::string_
   a.raw_kind = c.raw_kind;
   a.accepted = accepted;
   a.reason.assign(accepted ? std::string_view() : reason);
+  for (auto& s : seen_) {
+    if (s.request_id == c.request_id && !s.acked) {
+      s.acked = true;
+      s.ack = a;
+      break;
+    }
+  }
   to_msg(a, ack_);
   return ack_writer_.write(ack_);
 }

@@ -234,6 +234,16 @@ bool wait_any(fdds::WaitSet& ws, double timeout_s) {
   return ws.wait(active, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
+/// Waits for `count` matched endpoints; returns early (false) on a QoS incompatibility.
+bool wait_matched(const MatchStatus& st, int count, double timeout_s) {
+  const std::int64_t until = lfc::mono_now_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (st.matched.load() < count) {
+    if (g_stop || st.incompatible_count.load() > 0 || lfc::mono_now_ns() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
 // --- commands ----------------------------------------------------------------------------------
 
 int cmd_types() {
@@ -390,20 +400,33 @@ int pub_command(Context& c, Args& a, const std::string& topic, const std::string
   a.rest();
   c.start();
   const std::string ack_topic = c.cfg.topics.command_ack;
-  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(*c.participant, ack_topic, QosClass::Command);
+  // Transient local: an ack the daemon wrote before its writer matched this reader still arrives.
+  fdds::DataReaderQos ack_qos = c.participant->reader_qos(QosClass::Command);
+  ack_qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(*c.participant, ack_topic, QosClass::Command, &ack_qos);
   Writer<lfc_msgs::msg::CommandPubSubType> w(*c.participant, topic, QosClass::Command);
-  if (!w.wait_for_readers(1, static_cast<int>(match_timeout * 1000))) {
+  if (!wait_matched(w.status(), 1, match_timeout)) {
     check_qos(w.status(), topic);
     throw ToolError("no subscriber on " + topic + " (domain " + std::to_string(c.cfg.domain_id) + ") within " +
                     Args::fmt(match_timeout) + " s: is the daemon running?");
   }
+  if (ack_timeout > 0 && !wait_matched(acks.status(), 1, match_timeout)) {
+    check_qos(acks.status(), ack_topic);
+    std::fprintf(stderr, "lfc-topic: warning: no publisher on %s yet; the ack may be missed\n", ack_topic.c_str());
+  }
   lfc_msgs::msg::Command m;
   to_msg(r, m);
+  // Give the daemon's side of discovery a moment, then send; repeat (same request_id, which the
+  // daemon de-duplicates) until the ack arrives: a reliable sample written while the reader was
+  // still matching this writer can be lost.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   if (!w.write(m)) throw ToolError("writing the command on " + topic + " failed");
   std::printf("sent %s (kind %u) request_id %u on %s\n", std::string(to_string(r.kind)).c_str(),
               static_cast<unsigned>(r.raw_kind), r.request_id, topic.c_str());
+  std::fflush(stdout);
   if (ack_timeout <= 0) return kOk;
   const std::int64_t until = lfc::mono_now_ns() + static_cast<std::int64_t>(ack_timeout * 1e9);
+  std::int64_t resend_at = lfc::mono_now_ns() + 300'000'000;
   lfc_msgs::msg::CommandAck ack;
   fdds::SampleInfo info;
   while (!g_stop && lfc::mono_now_ns() < until) {
@@ -412,6 +435,10 @@ int pub_command(Context& c, Args& a, const std::string& topic, const std::string
       std::printf("ack request_id %u: %s%s%s\n", ack.request_id(), ack.accepted() ? "accepted" : "rejected",
                   ack.accepted() ? "" : ": ", ack.reason().c_str());
       return ack.accepted() ? kOk : kFailed;
+    }
+    if (lfc::mono_now_ns() >= resend_at) {
+      w.write(m);
+      resend_at += 300'000'000;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -434,7 +461,7 @@ int pub_example(Context& c, Args& a, const std::string& topic) {
   a.rest();
   c.start();
   WriterBase w(*c.participant, topic, t->make_type(), qc);
-  if (subs > 0 && !w.wait_for_readers(subs, static_cast<int>(timeout * 1000))) {
+  if (subs > 0 && !wait_matched(w.status(), subs, timeout)) {
     check_qos(w.status(), topic);
     throw ToolError("fewer than " + std::to_string(subs) + " subscribers on " + topic + " within " + Args::fmt(timeout) + " s");
   }

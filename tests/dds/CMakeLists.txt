@@ -6,7 +6,7 @@ lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cp
 
 # DDS traffic: in-process and with lfc-topic in other processes. Each CTest entry picks a domain
 # from its pid (test_support.hpp).
-foreach(t test_dds_pubsub)
+foreach(t test_dds_pubsub test_mocap_reader test_lfc_topic)
   lfc_test(${t} SOURCES ${t}.cpp LIBS lfc::dds TIMEOUT 180)
   add_dependencies(${t} lfc-topic)
   target_compile_definitions(${t} PRIVATE

@@ -50,6 +50,9 @@ TEST(QosProfiles, CarryTheDocumentedPolicies) {
   EXPECT_EQ(cmd.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(cmd.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
   EXPECT_EQ(cmd.history().depth, 16);
+  const auto cmd_w = p.writer_qos(QosClass::Command);
+  EXPECT_EQ(cmd_w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(cmd_w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
 TEST(Participant, MissingProfileFileIsNamed) {
@@ -212,6 +215,47 @@ TEST(Commands, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCaller) 
   EXPECT_STREQ(by_id[2].reason().c_str(), "unknown command kind 99 (known: 1 arm .. 7 kill)");
   EXPECT_TRUE(by_id[3].accepted());
   EXPECT_STREQ(by_id[3].reason().c_str(), "");
+}
+
+TEST(Commands, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test/dup");
+  CommandSubscriber sub(p, topics, CommandLimits{});
+  Participant client(domain, default_qos_file());
+  Writer<lfc_msgs::msg::CommandPubSubType> w(client, topics.command, QosClass::Command);
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(client, topics.command_ack, QosClass::Command);
+  ASSERT_TRUE(w.wait_for_readers(1, 5000));
+  lfc_msgs::msg::Command land;
+  land.request_id(9);
+  land.kind(4);
+  ASSERT_TRUE(w.write(land));
+  CommandRequest req;
+  bool got = false;
+  for (int i = 0; i < 1000 && !got; ++i) {
+    got = sub.poll(req);
+    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(got);
+  ASSERT_TRUE(sub.ack(req, true, ""));
+  ASSERT_TRUE(w.write(land));  // the sender did not see the ack in time and repeats
+  for (int i = 0; i < 200 && sub.duplicates() == 0; ++i) {
+    EXPECT_FALSE(sub.poll(req)) << "a repeat must not reach the state machine again";
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(sub.duplicates(), 1u);
+  int n = 0;
+  lfc_msgs::msg::CommandAck a;
+  fdds::SampleInfo info;
+  for (int i = 0; i < 400 && n < 2; ++i) {
+    while (acks.take(a, info)) {
+      EXPECT_EQ(a.request_id(), 9u);
+      EXPECT_TRUE(a.accepted());
+      ++n;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(n, 2);
 }
 
 TEST(Qos, IncompatibleReliabilityIsDetectedByName) {

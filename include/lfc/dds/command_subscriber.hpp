@@ -6,6 +6,10 @@
 // range). An invalid one is answered at once with accepted=false and the reason, and skipped;
 // a valid one is returned for the daemon's state machine, which must answer it with ack().
 //
+// Duplicates: senders may repeat a command until they see its ack (a reliable writer can lose
+// a sample written while the reader is still discovering it). A repeat of (sender, request_id)
+// among the last 64 commands is not passed on again: its ack is re-sent if there is one.
+//
 // Not RT-safe (DDS writes); run it from the daemon's non-RT command thread, waiting on
 // condition() in a WaitSet or polling. Construction throws DdsError. Not copyable.
 
@@ -16,6 +20,7 @@
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 
@@ -32,6 +37,7 @@ class CommandSubscriber {
   [[nodiscard]] fdds::StatusCondition& condition() noexcept;
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
+  [[nodiscard]] std::uint64_t duplicates() const noexcept { return duplicates_; }
 
  private:
   CommandValidator validator_;
@@ -42,6 +48,17 @@ class CommandSubscriber {
   fdds::SampleInfo info_;
   std::uint64_t received_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t duplicates_ = 0;
+
+  struct Seen {
+    fdds::InstanceHandle_t sender;
+    std::uint32_t request_id = 0;
+    bool acked = false;
+    CommandAckOut ack;
+  };
+  Seen* find_seen(const fdds::InstanceHandle_t& sender, std::uint32_t request_id);
+  std::array<Seen, 64> seen_{};
+  std::size_t seen_next_ = 0;
 };
 
 }  // namespace lfc::dds

@@ -46,7 +46,7 @@ class DdsError : public std::runtime_error {
 enum class QosClass : std::uint8_t {
   Stream,   // best effort, volatile, keep last 1: poses, odom, reference, setpoint, obstacles
   State,    // reliable, transient local, keep last 1: flight mode, health
-  Command,  // reliable, volatile, keep last 16: commands and acks
+  Command,  // reliable, keep last 16 (writer transient local, reader volatile): commands and acks
 };
 inline constexpr const char* kParticipantProfile = "lfc_participant";
 [[nodiscard]] const char* writer_profile(QosClass c) noexcept;  // "lfc_stream_writer", ...

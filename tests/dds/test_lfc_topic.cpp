@@ -1,0 +1,250 @@
+// lfc-topic against publishers in other processes: list, echo (plain and --json), hz, pub of a
+// pose and of commands, the named errors (unknown topic, type mismatch, QoS incompatibility),
+// and record -> an MCAP file that @mcap/core (Node.js) reads back with every message and schema
+// accounted for, then export to CSV.
+#include "lfc/common/clock.hpp"
+#include "lfc/dds/command_subscriber.hpp"
+#include "lfc/dds/config.hpp"
+#include "lfc/dds/mcap.hpp"
+#include "lfc/dds/mocap_reader.hpp"
+#include "lfc/dds/type_registry.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace lfc::dds {
+namespace {
+
+using test::Child;
+using test::run;
+using test::test_domain;
+
+std::string tool(const std::string& args) {
+  return std::string(LFC_TOPIC_BIN) + " --domain " + std::to_string(test_domain()) + " " + args;
+}
+
+std::vector<std::string> pub_args(const std::vector<std::string>& extra) {
+  std::vector<std::string> a{LFC_TOPIC_BIN, "--domain", std::to_string(test_domain()), "pub"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  std::string l;
+  while (std::getline(in, l)) out.push_back(l);
+  return out;
+}
+
+TEST(LfcTopic, ListShowsTopicsTypesAndCountsFromAnotherProcess) {
+  Child pub(pub_args({"rt/lfc_test/list/pose", "--pose", "0", "0", "1", "--rate", "50", "--count", "1000"}));
+  Participant p(test_domain(), default_qos_file());
+  Reader<geometry_msgs::msg::PoseStampedPubSubType> sub(p, "rt/lfc_test/list/pose", QosClass::Stream);
+  const auto r = run(tool("list --duration 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  bool found = false;
+  for (const auto& l : lines_of(r.out)) {
+    if (l.rfind("rt/lfc_test/list/pose ", 0) != 0) continue;
+    found = true;
+    std::istringstream in(l);
+    std::string topic, type;
+    int pubs = 0, subs = 0;
+    in >> topic >> type >> pubs >> subs;
+    EXPECT_EQ(type, "geometry_msgs::msg::dds_::PoseStamped_");
+    EXPECT_EQ(pubs, 1);
+    EXPECT_EQ(subs, 1);
+  }
+  EXPECT_TRUE(found) << r.out;
+}
+
+TEST(LfcTopic, EchoDecodesEachSampleOnOneLineAndJsonUsesIdlNames) {
+  const TypeInfo* t = find_type_by_ros_name("lfc_msgs/msg/Reference");
+  Child pub(pub_args({"rt/lfc_test/echo/ref", "--type", t->ros_name, "--example", "--seed", "5", "--rate", "50",
+                      "--count", "1000"}));
+  OwnedSample expected(*t);
+  t->fill_example(expected.get(), 5);
+  auto r = run(tool("echo rt/lfc_test/echo/ref --json --count 3 --timeout 10"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  auto l = lines_of(r.out);
+  ASSERT_EQ(l.size(), 3u) << r.out;
+  for (const auto& line : l) EXPECT_EQ(line, expected.text(TextStyle::Json));
+  EXPECT_NE(l[0].find("\"ideal_position_m\":{\"x\":"), std::string::npos);
+  r = run(tool("echo rt/lfc_test/echo/ref --count 1 --timeout 10"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(lines_of(r.out).at(0), expected.text(TextStyle::Plain));
+}
+
+TEST(LfcTopic, HzMeasuresRateIntervalsAndJitter) {
+  Child pub(pub_args({"rt/lfc_test/hz/pose", "--pose", "0", "0", "1", "--rate", "50", "--count", "1000"}));
+  const auto r = run(tool("hz rt/lfc_test/hz/pose --duration 3.5 --timeout 10"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto l = lines_of(r.out);
+  ASSERT_GE(l.size(), 2u) << r.out;
+  double rate = 0, mn = 0, mx = 0, jitter = 0;
+  ASSERT_EQ(std::sscanf(l.back().c_str(), "rt/lfc_test/hz/pose: rate %lf Hz  min %lf ms  max %lf ms  jitter %lf ms",
+                        &rate, &mn, &mx, &jitter), 4)
+      << l.back();
+  EXPECT_NEAR(rate, 50.0, 5.0) << l.back();
+  EXPECT_LE(mn, 20.0);
+  EXPECT_GE(mx, 20.0);
+  EXPECT_GE(jitter, 0.0);
+}
+
+TEST(LfcTopic, PubPoseFeedsTheMocapReader) {
+  Participant p(test_domain(), default_qos_file());
+  MocapReader reader(p, "rt/vrpn_mocap/lfc_test/pose", MocapConfig{});
+  Child pub(pub_args({"rt/vrpn_mocap/lfc_test/pose", "--pose", "1.5", "-2", "0.75", "--yaw-deg", "90", "--rate",
+                      "100", "--count", "1000"}));
+  MocapSample s;
+  bool got = false;
+  for (int i = 0; i < 100 && !got; ++i) got = reader.wait_and_take(100'000'000, s).status == MocapReader::Status::Sample;
+  ASSERT_TRUE(got);
+  EXPECT_EQ(s.measured_pos_W_m, Eigen::Vector3d(1.5, -2, 0.75));
+  EXPECT_NEAR((s.q_WB * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);
+}
+
+TEST(LfcTopic, PubCommandWaitsForTheAckAndReportsRejections) {
+  Participant p(test_domain(), default_qos_file());
+  const TopicNames topics;  // the defaults: rt/lfc/command and rt/lfc/command_ack
+  CommandSubscriber sub(p, topics, CommandLimits{});
+  std::atomic<bool> stop{false};
+  std::thread daemon([&] {
+    CommandRequest c;
+    while (!stop) {
+      if (sub.poll(c)) sub.ack(c, c.kind != CommandKind::Land, "not flying");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  auto r = run(tool("pub rt/lfc/command --command takeoff --altitude 1.2 --request-id 41"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("ack request_id 41: accepted"), std::string::npos) << r.out;
+  r = run(tool("pub rt/lfc/command --command takeoff --altitude 9 --request-id 42"));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("ack request_id 42: rejected: altitude_m 9 is outside [0.2, 3]"), std::string::npos) << r.out;
+  r = run(tool("pub rt/lfc/command --command land --request-id 43"));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("ack request_id 43: rejected: not flying"), std::string::npos) << r.out;
+  r = run(tool("pub rt/lfc/command --command 77 --request-id 44"));
+  EXPECT_NE(r.out.find("rejected: unknown command kind 77"), std::string::npos) << r.out;
+  stop = true;
+  daemon.join();
+}
+
+TEST(LfcTopic, UnknownTopicIsReportedByName) {
+  const auto r = run(tool("echo rt/lfc_test/nobody --timeout 1"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.out.find("unknown topic rt/lfc_test/nobody: no publisher on domain " + std::to_string(test_domain())),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(LfcTopic, TypeMismatchIsReportedByName) {
+  Child pub(pub_args({"rt/lfc_test/mismatch", "--pose", "0", "0", "1", "--rate", "50", "--count", "1000"}));
+  const auto r = run(tool("echo rt/lfc_test/mismatch --type nav_msgs/msg/Odometry --timeout 10 --count 1"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.out.find("type mismatch on rt/lfc_test/mismatch: publishers use geometry_msgs::msg::dds_::PoseStamped_, "
+                       "--type asked for nav_msgs::msg::dds_::Odometry_"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(LfcTopic, QosIncompatibilityIsReportedByName) {
+  Participant p(test_domain(), default_qos_file());
+  const TypeInfo* t = find_type_by_ros_name("lfc_msgs/msg/FlightMode");
+  ReaderBase reliable(p, "rt/lfc_test/qos/mode", t->make_type(), QosClass::State);
+  const auto r = run(tool("pub rt/lfc_test/qos/mode --type lfc_msgs/msg/FlightMode --example --qos-class stream "
+                          "--wait-subscribers 1 --timeout 5 --count 1"));
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_NE(r.out.find("QoS incompatibility on rt/lfc_test/qos/mode: policy RELIABILITY"), std::string::npos) << r.out;
+}
+
+TEST(LfcTopic, RecordWritesMcapThatMcapCoreReadsBackAndExportWritesCsv) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("lfc_record_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "rec.mcap").string();
+  Child a(pub_args({"rt/lfc_test/rec/pose", "--pose", "1", "2", "3", "--rate", "100", "--count", "2000"}));
+  Child b(pub_args({"rt/lfc_test/rec/health", "--type", "lfc_msgs/msg/Health", "--example", "--rate", "20", "--count",
+                    "400"}));
+  Child c(pub_args({"rt/lfc_test/rec/odom", "--type", "nav_msgs/msg/Odometry", "--example", "--rate", "50", "--count",
+                    "1000"}));
+  const auto r = run(tool("record --out " + file +
+                          " rt/lfc_test/rec/pose rt/lfc_test/rec/health rt/lfc_test/rec/odom --duration 3 --discover 10"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+
+  // Our reader: what was written.
+  const McapFile f = read_mcap(file);
+  ASSERT_EQ(f.channels.size(), 3u);
+  ASSERT_EQ(f.schemas.size(), 3u);
+  std::map<std::uint16_t, std::size_t> ours;
+  for (const auto& m : f.messages) ++ours[m.channel_id];
+  ASSERT_EQ(ours.size(), 3u) << "every topic recorded something";
+
+  // The independent reader: @mcap/core on Node.js.
+  const std::string reader_dir = LFC_MCAP_READER_DIR;
+  if (!fs::exists(fs::path(reader_dir) / "node_modules" / "@mcap" / "core")) {
+    const auto ci = run("cd " + reader_dir + " && npm ci --no-audit --no-fund");
+    ASSERT_EQ(ci.exit_code, 0) << "npm ci in " << reader_dir << " failed:\n" << ci.out;
+  }
+  const auto node = run("node " + reader_dir + "/read.mjs " + file);
+  ASSERT_EQ(node.exit_code, 0) << node.out;
+  std::map<std::uint16_t, std::size_t> theirs;
+  std::map<std::uint16_t, std::size_t> cdr;
+  std::set<std::string> schemas;
+  std::set<std::string> topics;
+  for (const auto& l : lines_of(node.out)) {
+    std::istringstream in(l);
+    std::string what;
+    in >> what;
+    if (what == "count" || what == "cdr") {
+      unsigned id = 0;
+      std::size_t n = 0;
+      in >> id >> n;
+      (what == "count" ? theirs : cdr)[static_cast<std::uint16_t>(id)] = n;
+    } else if (what == "schema") {
+      std::string id, name, enc, bytes, has_struct;
+      in >> id >> name >> enc >> bytes >> has_struct;
+      EXPECT_EQ(enc, "ros2idl");
+      EXPECT_EQ(has_struct, "true") << name;
+      schemas.insert(name);
+    } else if (what == "channel") {
+      std::string id, topic, schema, enc;
+      in >> id >> topic >> schema >> enc;
+      EXPECT_EQ(enc, "cdr");
+      topics.insert(topic);
+    } else {
+      EXPECT_TRUE(what == "header" || what == "stats" || what == "done") << l;
+    }
+  }
+  EXPECT_EQ(theirs, ours);
+  EXPECT_EQ(cdr, ours) << "every payload starts with a CDR encapsulation header";
+  EXPECT_EQ(schemas, (std::set<std::string>{"geometry_msgs/msg/PoseStamped", "lfc_msgs/msg/Health", "nav_msgs/msg/Odometry"}));
+  EXPECT_EQ(topics, (std::set<std::string>{"rt/lfc_test/rec/pose", "rt/lfc_test/rec/health", "rt/lfc_test/rec/odom"}));
+
+  // Export: one CSV per topic, one row per message.
+  const auto e = run(std::string(LFC_TOPIC_BIN) + " export " + file + " --csv " + (dir / "csv").string());
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  for (const auto& [id, ch] : f.channels) {
+    std::string name;
+    for (const char x : ch.topic) name += std::isalnum(static_cast<unsigned char>(x)) || x == '_' ? x : '_';
+    std::ifstream csv(dir / "csv" / (name + ".csv"));
+    ASSERT_TRUE(csv) << name;
+    std::string header;
+    std::getline(csv, header);
+    std::size_t rows = 0;
+    for (std::string l; std::getline(csv, l);) ++rows;
+    EXPECT_EQ(rows, ours[id]) << ch.topic;
+    if (ch.topic == "rt/lfc_test/rec/pose") {
+      EXPECT_EQ(header.rfind("log_time_ns,header.stamp.sec,", 0), 0u) << header;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lfc::dds
