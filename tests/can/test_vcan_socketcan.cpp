@@ -161,6 +161,35 @@ TEST(SocketCan, InterfaceDeletedAndRecreatedIsReopened) {
   EXPECT_EQ(f.id, 0x1001550Au);
 }
 
+TEST(SocketCan, FullTransmitQueueIsReportedNotWaitedOn) {
+  // GIVEN vcan1's transmit queue held by a "plug" qdisc that takes 4 frames (16 bytes each);
+  // in the user-mode Linux guest its module is loaded from the UML module tree first.
+  const std::string add = "tc qdisc add dev vcan1 root plug limit 64 2>/dev/null";
+  if (std::system(add.c_str()) != 0) {
+    (void)std::system("insmod $(ls /usr/lib/uml/modules/*/kernel/net/sched/sch_plug.ko | head -n 1) 2>/dev/null");
+    ASSERT_EQ(std::system(add.c_str()), 0) << "cannot add a plug qdisc to vcan1 (needs root and sch_plug)";
+  }
+  Socket s("vcan1");
+  // WHEN more frames are sent than the queue holds
+  int ok = 0;
+  IoStatus st = IoStatus::ok;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 50 && st == IoStatus::ok; ++i) {
+    st = s.send(frame(0x0004060A));
+    ok += st == IoStatus::ok ? 1 : 0;
+  }
+  const auto took = std::chrono::steady_clock::now() - t0;
+  const int err = s.last_errno();
+  (void)std::system("tc qdisc del dev vcan1 root");
+  // THEN send() said so at once (ENOBUFS), after the queue had filled, without blocking
+  EXPECT_EQ(st, IoStatus::would_block) << lfc::can::to_string(st);
+  EXPECT_EQ(err, ENOBUFS);
+  EXPECT_GE(ok, 1);
+  EXPECT_LE(ok, 8);
+  EXPECT_LT(took, std::chrono::milliseconds(500));
+  EXPECT_EQ(s.send(frame(0x0004060A)), IoStatus::ok);  // queue released: sends go out again
+}
+
 TEST(SocketCan, MissingInterfaceErrorNamesItAndTheFix) {
   try {
     Socket s("lfcmissing0");
