@@ -265,7 +265,8 @@ TEST(Qos, IncompatibleReliabilityIsDetectedByName) {
   const TypeInfo* t = find_type_by_ros_name("lfc_msgs/msg/FlightMode");
   ReaderBase reliable(a, "rt/lfc_test/mode", t->make_type(), QosClass::State);
   WriterBase best_effort(b, "rt/lfc_test/mode", t->make_type(), QosClass::Stream);
-  for (int i = 0; i < 1000 && reliable.status().incompatible_count.load() == 0; ++i) {
+  for (int i = 0; i < 1000 && (reliable.status().incompatible_count.load() == 0 ||
+                              best_effort.status().incompatible_count.load() == 0); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_GT(reliable.status().incompatible_count.load(), 0u);
