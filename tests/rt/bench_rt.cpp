@@ -76,6 +76,28 @@ void BM_BoostSpscQueueRoundTrip(benchmark::State& state) {
       [&](int v) { return b->push(v); }, [&](int& v) { return b->pop(v); });
 }
 
+// One thread pushing and popping: the instruction cost of an operation pair, without the
+// cross-core transfer (stable even on a loaded host).
+void BM_SpscQueuePushPop(benchmark::State& state) {
+  auto q = std::make_unique<lfc::rt::SpscQueue<int, 1024>>();
+  int v = 0;
+  for (auto _ : state) {
+    (void)q->try_push(v);
+    (void)q->try_pop(v);
+    benchmark::DoNotOptimize(v);
+  }
+}
+
+void BM_BoostSpscQueuePushPop(benchmark::State& state) {
+  auto q = std::make_unique<boost::lockfree::spsc_queue<int, boost::lockfree::capacity<1024>>>();
+  int v = 0;
+  for (auto _ : state) {
+    (void)q->push(v);
+    (void)q->pop(v);
+    benchmark::DoNotOptimize(v);
+  }
+}
+
 using Pose = std::array<double, 13>;  // position, velocity, quaternion, rate: a typical state
 
 void BM_LatestValueWrite(benchmark::State& state) {
@@ -121,6 +143,8 @@ void BM_LatestValueReadUnderWrites(benchmark::State& state) {
 
 BENCHMARK(BM_SpscQueueRoundTrip)->UseRealTime();
 BENCHMARK(BM_BoostSpscQueueRoundTrip)->UseRealTime();
+BENCHMARK(BM_SpscQueuePushPop);
+BENCHMARK(BM_BoostSpscQueuePushPop);
 BENCHMARK(BM_LatestValueWrite);
 BENCHMARK(BM_LatestValueRead);
 BENCHMARK(BM_LatestValueReadUnderWrites)->UseRealTime();

@@ -14,9 +14,9 @@
 // other side runs).
 // Non-copyable and non-movable: the two threads hold references to it.
 //
-// Why not Boost.Lockfree spsc_queue: see docs/runtime.md ("SPSC queue"). In short, it does not
-// count drops, re-reads the other side's index on every operation (no cached index), and its
-// benchmark here is slower; the contract above is small enough to own and test.
+// Why not Boost.Lockfree spsc_queue: see docs/runtime.md ("SPSC queue"). In short, it is equally
+// fast here, but drop counting and the static_asserted noexcept contract are part of this type,
+// and the RT headers stay free of Boost.
 
 #include <array>
 #include <atomic>
