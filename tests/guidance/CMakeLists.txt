@@ -1,7 +1,7 @@
 lfc_test(test_guidance SOURCES test_guidance.cpp LIBS lfc::guidance)
 # The test replaces the global operator new/delete with malloc/free to count allocations; GCC's
 # heuristic cannot see that both sides are replaced together.
-target_compile_options(test_guidance PRIVATE -Wno-mismatched-new-delete)
+target_compile_options(test_guidance PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 
 add_executable(bench_lfc bench_lfc.cpp)
 target_link_libraries(bench_lfc PRIVATE lfc::guidance benchmark::benchmark)
