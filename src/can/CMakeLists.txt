@@ -19,7 +19,7 @@ add_library(lfc_can
 )
 add_library(lfc::can ALIAS lfc_can)
 target_include_directories(lfc_can PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(lfc_can PUBLIC lfc::dronecan)
+target_link_libraries(lfc_can PUBLIC lfc::dronecan PRIVATE lfc::common)
 lfc_target_warnings(lfc_can)
 
 # lfc-can: encode / decode / dump DroneCAN traffic (docs/dronecan.md).

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lfc/common/clock.hpp"
+
 namespace lfc::can {
 namespace {
 
@@ -124,12 +126,20 @@ std::size_t DroneCanNode::poll(std::int64_t now_ns, int timeout_ms, std::size_t 
   }
   std::size_t processed = 0;
   int wait = timeout_ms;
+  // Kernel stamps are CLOCK_REALTIME: moved onto the caller's monotonic clock with one offset
+  // per poll, and kept within the last second before now_ns (else now_ns is used).
+  const std::int64_t real_minus_mono = lfc::realtime_now_ns() - lfc::mono_now_ns();
   while (processed < max_frames) {
     Frame f;
     const IoStatus s = socket_.receive(f, wait);
     wait = 0;
     if (s == IoStatus::ok) {
-      process_frame(f, now_ns);
+      std::int64_t rx_ns = now_ns;
+      if (f.stamp_ns != 0) {
+        const std::int64_t mono = f.stamp_ns - real_minus_mono;
+        if (mono <= now_ns && mono > now_ns - 1'000'000'000) rx_ns = mono;
+      }
+      process_frame(f, rx_ns);
       ++processed;
       continue;
     }
@@ -146,6 +156,10 @@ std::size_t DroneCanNode::poll(std::int64_t now_ns, int timeout_ms, std::size_t 
 
 void DroneCanNode::process_frame(const Frame& frame, std::int64_t now_ns) noexcept {
   ++stats_.rx_frames;
+  if (frame.extended && (frame.id & 0x7FU) == config_.node_id) {
+    // Our own frames are not received (no CAN_RAW_RECV_OWN_MSGS): another node has our ID.
+    ++stats_.rx_own_node_id;
+  }
   if (rx_.accept(frame, now_ns) != dronecan::RxStatus::complete) return;
   const dronecan::RxTransfer& t = rx_.transfer();
   bool ok = false;

@@ -104,8 +104,15 @@ TEST(VcanDroneCan, FramesFromCansendAreDecodedByTheNode) {
   EXPECT_EQ(node.ahrs().orientation_xyzw[3], 0.875F);
   EXPECT_EQ(node.ahrs().angular_velocity[2], 1.5F);
   EXPECT_EQ(node.ahrs_src(), 9);
+  // Stamped with the kernel's receive time on the monotonic clock: in the past, not long ago.
+  EXPECT_LE(node.ahrs_stamp_ns(), now);
+  EXPECT_GT(node.ahrs_stamp_ns(), now - 3'000 * kMs);
   EXPECT_EQ(node.stats().rx_decode_errors, 0u);
   EXPECT_EQ(node.rx_stats().malformed(), 0u);
+  EXPECT_EQ(node.stats().rx_own_node_id, 0u);
+  // A NodeStatus from another node using our ID (100 = 0x64) is flagged as a conflict.
+  ASSERT_EQ(std::system("cansend vcan0 10015564#00000000000000C0"), 0);
+  EXPECT_TRUE(poll_until(node, [&] { return node.stats().rx_own_node_id == 1; }, 3000));
 }
 
 TEST(VcanDroneCan, FramesFromTheNodeAreDecodedIdenticallyFromCandump) {

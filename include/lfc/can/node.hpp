@@ -62,6 +62,7 @@ struct NodeStats {
   std::uint32_t rx_frames = 0;
   std::uint32_t rx_transfers = 0;       ///< completed transfers of known types
   std::uint32_t rx_decode_errors = 0;   ///< completed transfers whose payload did not decode
+  std::uint32_t rx_own_node_id = 0;     ///< frames from another node using this node's ID (conflict)
   std::uint32_t bus_events = 0;         ///< error frames received
   std::uint32_t link_events = 0;        ///< check_link() results other than none
   LinkEvent last_link_event = LinkEvent::none;
@@ -91,7 +92,8 @@ class DroneCanNode {
   /// then up to `max_frames` received frames processed. The first receive waits up to
   /// `timeout_ms` (0: do not wait), the rest do not wait. Returns frames processed. RT-safe.
   std::size_t poll(std::int64_t now_ns, int timeout_ms = 0, std::size_t max_frames = 64) noexcept;
-  /// Feeds one received frame (poll() calls it; tests and replay may call it directly). RT-safe.
+  /// Feeds one received frame received at `now_ns` (poll() calls it with the kernel receive
+  /// time moved onto the monotonic clock; tests and replay may call it directly). RT-safe.
   void process_frame(const Frame& frame, std::int64_t now_ns) noexcept;
 
   /// Health / mode reported in NodeStatus (saturated to 2 / 3 bits). RT-safe.
@@ -99,7 +101,8 @@ class DroneCanNode {
 
   [[nodiscard]] const dronecan::NodeTracker& nodes() const noexcept { return nodes_; }
   [[nodiscard]] const dronecan::EscStatusTracker& escs() const noexcept { return escs_; }
-  /// Latest ahrs.Solution and its receive time (lfc::mono_now_ns clock, 0 = none yet).
+  /// Latest ahrs.Solution and its receive time (lfc::mono_now_ns clock: the kernel's receive
+  /// stamp when the socket has timestamps, else the poll time; 0 = none yet).
   [[nodiscard]] const dronecan::AhrsSolution& ahrs() const noexcept { return ahrs_; }
   [[nodiscard]] std::int64_t ahrs_stamp_ns() const noexcept { return ahrs_stamp_ns_; }
   [[nodiscard]] std::uint8_t ahrs_src() const noexcept { return ahrs_src_; }
