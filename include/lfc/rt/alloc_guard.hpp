@@ -10,7 +10,9 @@
 //     calloc, realloc, aligned_alloc, posix_memalign and memalign (forwarding to glibc's
 //     __libc_* entry points). Every allocation is counted; one made on a thread inside an
 //     RtSectionGuard while the guard is armed is a violation.
-// Without lfc::rt_alloc_guard linked in, installed() is false and nothing is counted.
+// Without lfc::rt_alloc_guard linked in, installed() is false and nothing is counted. Link it
+// directly into the executable (target_link_libraries(exe PRIVATE lfc::rt_alloc_guard)): an
+// object library's code goes into the target that links it, not into that target's users.
 //
 // Use: start every component (allocations allowed), then arm(); run; at the end assert
 // counters().violations == 0. The environment variable LFC_ALLOC_GUARD, read when the binary
