@@ -335,7 +335,7 @@ TEST(VcanDroneCan, SendAndReceivePathsDoNotAllocate) {
   for (int i = 0; i < 200; ++i) {
     for (std::size_t k = 0; k < n_esc; ++k) {
       esc_frames[k].data[esc_frames[k].len - 1] =
-          static_cast<std::uint8_t>((esc_frames[k].data[esc_frames[k].len - 1] & 0xE0U) | (i % 32));
+          static_cast<std::uint8_t>((esc_frames[k].data[esc_frames[k].len - 1] & 0xE0U) | static_cast<unsigned>(i % 32));
       (void)peer.send(esc_frames[k]);
     }
     (void)node.send_raw_command(cmd);
