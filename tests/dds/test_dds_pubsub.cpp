@@ -98,29 +98,33 @@ TEST(PubSub, EveryTypeRoundTripsInProcess) {
 }
 
 TEST(PubSub, EveryTypeRoundTripsBetweenProcesses) {
+  // Four lfc-topic processes at a time: the user-mode Linux guest (one CPU, no multicast on lo)
+  // discovers a handful of participants quickly, two dozen at once slowly.
   const int domain = test_domain();
   Participant p(domain, default_qos_file());
-  std::vector<std::unique_ptr<ReaderBase>> readers;
-  std::vector<std::unique_ptr<Child>> children;
-  std::uint32_t seed = 11;
-  for (const auto& t : all_types()) {
-    readers.push_back(std::make_unique<ReaderBase>(p, topic_for(t), t.make_type(), QosClass::Command));
-    children.push_back(std::make_unique<Child>(std::vector<std::string>{
-        LFC_TOPIC_BIN, "--domain", std::to_string(domain), "pub", topic_for(t), "--type", t.ros_name, "--example",
-        "--seed", std::to_string(seed++), "--qos-class", "command", "--wait-subscribers", "1", "--rate", "20",
-        "--count", "400", "--timeout", "60"}));
-  }
-  seed = 11;
-  std::size_t i = 0;
-  for (const auto& t : all_types()) {
-    SCOPED_TRACE(t.ros_name);
-    OwnedSample in(t);
-    ASSERT_TRUE(take_within(*readers[i], in, 30000)) << "no sample from the lfc-topic process";
-    OwnedSample expected(t);
-    t.fill_example(expected.get(), seed);
-    EXPECT_EQ(in.text(TextStyle::Json), expected.text(TextStyle::Json));
-    ++seed;
-    ++i;
+  const auto& types = all_types();
+  constexpr std::size_t kBatch = 4;
+  for (std::size_t first = 0; first < types.size(); first += kBatch) {
+    const std::size_t last = std::min(types.size(), first + kBatch);
+    std::vector<std::unique_ptr<ReaderBase>> readers;
+    std::vector<std::unique_ptr<Child>> children;
+    for (std::size_t k = first; k < last; ++k) {
+      const TypeInfo& t = types[k];
+      readers.push_back(std::make_unique<ReaderBase>(p, topic_for(t), t.make_type(), QosClass::Command));
+      children.push_back(std::make_unique<Child>(std::vector<std::string>{
+          LFC_TOPIC_BIN, "--domain", std::to_string(domain), "pub", topic_for(t), "--type", t.ros_name, "--example",
+          "--seed", std::to_string(11 + k), "--qos-class", "command", "--wait-subscribers", "1", "--rate", "20",
+          "--count", "1200", "--timeout", "60"}));
+    }
+    for (std::size_t k = first; k < last; ++k) {
+      const TypeInfo& t = types[k];
+      SCOPED_TRACE(t.ros_name);
+      OwnedSample in(t);
+      ASSERT_TRUE(take_within(*readers[k - first], in, 60000)) << "no sample from the lfc-topic process";
+      OwnedSample expected(t);
+      t.fill_example(expected.get(), static_cast<std::uint32_t>(11 + k));
+      EXPECT_EQ(in.text(TextStyle::Json), expected.text(TextStyle::Json));
+    }
   }
 }
 
