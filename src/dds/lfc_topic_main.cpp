@@ -227,6 +227,14 @@ struct GenericReader {
   }
 };
 
+/// Resolves the topic's type (resolve_type) and opens a reader matching its writers' QoS.
+std::unique_ptr<GenericReader> open_reader(Context& c, const std::string& topic, const std::string& type_arg,
+                                           double timeout_s) {
+  TopicSummary s;
+  const TypeInfo& t = resolve_type(c, topic, type_arg, timeout_s, s);
+  return std::make_unique<GenericReader>(*c.participant, topic, t, adapted_reader_qos(*c.participant, s));
+}
+
 bool wait_any(fdds::WaitSet& ws, double timeout_s) {
   fdds::ConditionSeq active;
   const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
@@ -282,9 +290,8 @@ int cmd_echo(Context& c, Args& a) {
   const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
   a.rest();
   c.start();
-  TopicSummary s;
-  const TypeInfo& t = resolve_type(c, topic, type_arg, timeout, s);
-  GenericReader r(*c.participant, topic, t, adapted_reader_qos(*c.participant, s));
+  const auto reader = open_reader(c, topic, type_arg, timeout);
+  GenericReader& r = *reader;
   fdds::WaitSet ws;
   ws.attach_condition(r.reader.get()->get_statuscondition());
   long n = 0;
@@ -308,9 +315,8 @@ int cmd_hz(Context& c, Args& a) {
   const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
   a.rest();
   c.start();
-  TopicSummary s;
-  const TypeInfo& t = resolve_type(c, topic, type_arg, timeout, s);
-  GenericReader r(*c.participant, topic, t, adapted_reader_qos(*c.participant, s));
+  const auto reader = open_reader(c, topic, type_arg, timeout);
+  GenericReader& r = *reader;
   fdds::WaitSet ws;
   ws.attach_condition(r.reader.get()->get_statuscondition());
   lfc::dds::RateMonitor rate(1e-3, 1e6, window);
@@ -517,12 +523,11 @@ int cmd_record(Context& c, Args& a) {
   std::map<std::string, std::uint16_t> schema_ids;
   fdds::WaitSet ws;
   for (const auto& topic : topics) {
-    TopicSummary s;
-    const TypeInfo& t = resolve_type(c, topic, "", discover, s);
+    readers.push_back(open_reader(c, topic, "", discover));
+    const TypeInfo& t = readers.back()->type;
     auto it = schema_ids.find(t.ros_name);
     if (it == schema_ids.end()) it = schema_ids.emplace(t.ros_name, mcap.add_schema(t.ros_name, "ros2idl", ros2idl_schema(t))).first;
     channel_of.push_back(mcap.add_channel(it->second, topic, "cdr"));
-    readers.push_back(std::make_unique<GenericReader>(*c.participant, topic, t, adapted_reader_qos(*c.participant, s)));
     ws.attach_condition(readers.back()->reader.get()->get_statuscondition());
     std::fprintf(stderr, "recording %s (%s)\n", topic.c_str(), t.ros_name.c_str());
   }

@@ -171,46 +171,57 @@ TEST(Telemetry, FlightModeReachesALateJoinerAndStreamsArePublished) {
   EXPECT_EQ(o.child_frame_id(), "base_link");
 }
 
-TEST(Commands, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCaller) {
+/// A CommandSubscriber (the daemon's side) and a client writer/ack reader in another participant.
+struct CommandLink : ::testing::Test {
   const int domain = test_domain();
-  Participant p(domain, default_qos_file());
-  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test");
-  CommandSubscriber sub(p, topics, CommandLimits{});
-  Participant client(domain, default_qos_file());
-  Writer<lfc_msgs::msg::CommandPubSubType> w(client, topics.command, QosClass::Command);
-  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(client, topics.command_ack, QosClass::Command);
-  ASSERT_TRUE(w.wait_for_readers(1, 5000));
-  lfc_msgs::msg::Command bad;
-  bad.request_id(1);
-  bad.kind(3);  // takeoff
-  bad.altitude_m(std::numeric_limits<double>::quiet_NaN());
-  lfc_msgs::msg::Command unknown;
-  unknown.request_id(2);
-  unknown.kind(99);
-  lfc_msgs::msg::Command good;
-  good.request_id(3);
-  good.kind(1);  // arm
-  ASSERT_TRUE(w.write(bad));
-  ASSERT_TRUE(w.write(unknown));
-  ASSERT_TRUE(w.write(good));
-  CommandRequest req;
-  bool got = false;
-  for (int i = 0; i < 1000 && !got; ++i) {
-    got = sub.poll(req);
-    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test/cmd");
+  Participant daemon{domain, default_qos_file()};
+  CommandSubscriber sub{daemon, topics, CommandLimits{}};
+  Participant client{domain, default_qos_file()};
+  Writer<lfc_msgs::msg::CommandPubSubType> w{client, topics.command, QosClass::Command};
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks{client, topics.command_ack, QosClass::Command};
+
+  void SetUp() override { ASSERT_TRUE(w.wait_for_readers(1, 5000)); }
+  static lfc_msgs::msg::Command command(std::uint32_t id, std::uint8_t kind) {
+    lfc_msgs::msg::Command c;
+    c.request_id(id);
+    c.kind(kind);
+    return c;
   }
-  ASSERT_TRUE(got);
+  bool poll_within(CommandRequest& req, int timeout_ms) {
+    for (int i = 0; i < timeout_ms / 5; ++i) {
+      if (sub.poll(req)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  /// Acks received within timeout_ms, until `n` have arrived.
+  std::vector<lfc_msgs::msg::CommandAck> acks_within(std::size_t n, int timeout_ms) {
+    std::vector<lfc_msgs::msg::CommandAck> out;
+    lfc_msgs::msg::CommandAck a;
+    fdds::SampleInfo info;
+    for (int i = 0; i < timeout_ms / 5 && out.size() < n; ++i) {
+      while (acks.take(a, info)) out.push_back(a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return out;
+  }
+};
+
+TEST_F(CommandLink, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCaller) {
+  lfc_msgs::msg::Command bad = command(1, 3);  // takeoff to NaN
+  bad.altitude_m(std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(w.write(bad));
+  ASSERT_TRUE(w.write(command(2, 99)));
+  ASSERT_TRUE(w.write(command(3, 1)));  // arm
+  CommandRequest req;
+  ASSERT_TRUE(poll_within(req, 5000));
   EXPECT_EQ(req.request_id, 3u);
   EXPECT_EQ(req.kind, CommandKind::Arm);
   EXPECT_EQ(sub.rejected(), 2u);
   ASSERT_TRUE(sub.ack(req, true, ""));
   std::map<std::uint32_t, lfc_msgs::msg::CommandAck> by_id;
-  lfc_msgs::msg::CommandAck a;
-  fdds::SampleInfo info;
-  for (int i = 0; i < 1000 && by_id.size() < 3; ++i) {
-    while (acks.take(a, info)) by_id[a.request_id()] = a;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  for (const auto& a : acks_within(3, 5000)) by_id[a.request_id()] = a;
   ASSERT_EQ(by_id.size(), 3u);
   EXPECT_FALSE(by_id[1].accepted());
   EXPECT_STREQ(by_id[1].reason().c_str(), "altitude_m nan is outside [0.2, 3]");
@@ -221,45 +232,20 @@ TEST(Commands, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCaller) 
   EXPECT_STREQ(by_id[3].reason().c_str(), "");
 }
 
-TEST(Commands, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
-  const int domain = test_domain();
-  Participant p(domain, default_qos_file());
-  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test/dup");
-  CommandSubscriber sub(p, topics, CommandLimits{});
-  Participant client(domain, default_qos_file());
-  Writer<lfc_msgs::msg::CommandPubSubType> w(client, topics.command, QosClass::Command);
-  Reader<lfc_msgs::msg::CommandAckPubSubType> acks(client, topics.command_ack, QosClass::Command);
-  ASSERT_TRUE(w.wait_for_readers(1, 5000));
-  lfc_msgs::msg::Command land;
-  land.request_id(9);
-  land.kind(4);
-  ASSERT_TRUE(w.write(land));
+TEST_F(CommandLink, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
+  ASSERT_TRUE(w.write(command(9, 4)));  // land
   CommandRequest req;
-  bool got = false;
-  for (int i = 0; i < 1000 && !got; ++i) {
-    got = sub.poll(req);
-    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(got);
+  ASSERT_TRUE(poll_within(req, 5000));
   ASSERT_TRUE(sub.ack(req, true, ""));
-  ASSERT_TRUE(w.write(land));  // the sender did not see the ack in time and repeats
-  for (int i = 0; i < 200 && sub.duplicates() == 0; ++i) {
-    EXPECT_FALSE(sub.poll(req)) << "a repeat must not reach the state machine again";
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  ASSERT_TRUE(w.write(command(9, 4)));  // the sender did not see the ack in time and repeats
+  EXPECT_FALSE(poll_within(req, 500)) << "a repeat must not reach the state machine again";
   EXPECT_EQ(sub.duplicates(), 1u);
-  int n = 0;
-  lfc_msgs::msg::CommandAck a;
-  fdds::SampleInfo info;
-  for (int i = 0; i < 400 && n < 2; ++i) {
-    while (acks.take(a, info)) {
-      EXPECT_EQ(a.request_id(), 9u);
-      EXPECT_TRUE(a.accepted());
-      ++n;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto got = acks_within(2, 5000);
+  ASSERT_EQ(got.size(), 2u);
+  for (const auto& a : got) {
+    EXPECT_EQ(a.request_id(), 9u);
+    EXPECT_TRUE(a.accepted());
   }
-  EXPECT_EQ(n, 2);
 }
 
 TEST(Qos, IncompatibleReliabilityIsDetectedByName) {
