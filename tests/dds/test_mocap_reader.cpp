@@ -13,15 +13,26 @@
 #include <cstdlib>
 #include <limits>
 
-// Every heap allocation goes through malloc (operator new included); this executable's malloc
-// counts the calls made on a thread while t_counting is set and forwards to glibc.
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
+// Every heap allocation goes through malloc (operator new included). This executable counts
+// the calls made on a thread while t_counting is set: through the sanitizer allocator's hook in
+// ASan builds, otherwise by replacing malloc/calloc/realloc and forwarding to glibc.
 namespace {
 thread_local bool t_counting = false;
 thread_local std::uint64_t t_allocations = 0;
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/allocator_interface.h>
+namespace {
+void count_hook(const volatile void*, std::size_t) {
+  if (t_counting) ++t_allocations;
+}
+const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(count_hook, nullptr);
+}  // namespace
+#else
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
 extern "C" void* malloc(std::size_t n) {
   if (t_counting) ++t_allocations;
   return __libc_malloc(n);
@@ -34,6 +45,7 @@ extern "C" void* realloc(void* p, std::size_t n) {
   if (t_counting) ++t_allocations;
   return __libc_realloc(p, n);
 }
+#endif
 
 namespace lfc::dds {
 namespace {
