@@ -51,6 +51,7 @@ add_library(lfc_dds
   telemetry_publisher.cpp
   type_registry.cpp
   mcap.cpp
+  obstacle_input.cpp
 )
 add_library(lfc::dds ALIAS lfc_dds)
 target_include_directories(lfc_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)

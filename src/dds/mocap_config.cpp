@@ -86,6 +86,11 @@ DdsConfig DdsConfig::from_section(const Section& dds) {
     c.mocap = mocap_config_from_section(m);
     m.finish();
   }
+  if (dds.has("obstacles")) {
+    const Section obs = dds.section("obstacles");
+    c.obstacles = obstacle_input_config_from_section(obs);
+    obs.finish();
+  }
   if (dds.has("commands")) {
     const Section cmd = dds.section("commands");
     c.command_limits = command_limits_from_section(cmd);

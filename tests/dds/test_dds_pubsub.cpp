@@ -3,7 +3,9 @@
 // joiner; commands are validated and acknowledged; a QoS incompatibility is detected by name.
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/command_subscriber.hpp"
+#include "lfc/dds/conversions.hpp"
 #include "lfc/dds/entities.hpp"
+#include "lfc/dds/obstacle_input.hpp"
 #include "lfc/dds/telemetry_publisher.hpp"
 #include "lfc/dds/type_registry.hpp"
 #include "test_support.hpp"
@@ -246,6 +248,59 @@ TEST_F(CommandLink, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
     EXPECT_EQ(a.request_id(), 9u);
     EXPECT_TRUE(a.accepted());
   }
+}
+
+TEST(Obstacles, ArrayAndMocapBodiesMergeAndBadArraysAreRejectedByName) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  const auto yaml = lfc::config::Section::load_string(
+      "bodies:\n  - {topic: rt/lfc_test/pole/pose, id: 101, shape: cylinder, radius_m: 0.35, height_m: 2,\n"
+      "     detection_radius_m: 0.75, zone_gain_mps: [0.5, 0.5, 0], zone_extent_m: [0.75, 0.75, 1]}\n",
+      "obstacles.yaml");
+  ObstacleInput input(p, "rt/lfc_test/obstacles", obstacle_input_config_from_section(yaml), MocapConfig{});
+  Participant other(domain, default_qos_file());
+  Writer<lfc_msgs::msg::ObstacleArrayPubSubType> arrays(other, "rt/lfc_test/obstacles", QosClass::Stream);
+  Writer<geometry_msgs::msg::PoseStampedPubSubType> pole(other, "rt/lfc_test/pole/pose", QosClass::Stream);
+  ASSERT_TRUE(arrays.wait_for_readers(1, 5000));
+  ASSERT_TRUE(pole.wait_for_readers(1, 5000));
+  ObstacleSet set;
+  set.count = 1;
+  set.stamp_ns = lfc::mono_now_ns();
+  set.items[0].id = 7;
+  set.items[0].shape = ObstacleShape::Sphere;
+  set.items[0].radius_m = 0.2;
+  set.items[0].detection_radius_m = 0.5;
+  set.items[0].zone_extent_m = {0.5, 0.5, 0.5};
+  lfc_msgs::msg::ObstacleArray am;
+  to_msg(set, "world", am);
+  ASSERT_TRUE(arrays.write(am));
+  geometry_msgs::msg::PoseStamped pm;
+  to_msg(Eigen::Vector3d(1.75, 0, 1), Eigen::Quaterniond::Identity(), lfc::realtime_now_ns(), "world", pm);
+  ASSERT_TRUE(pole.write(pm));
+  ObstacleSet out;
+  for (int i = 0; i < 1000 && out.count < 2; ++i) {
+    input.poll(out, lfc::mono_now_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(out.count, 2u);
+  EXPECT_EQ(out.items[0].id, 7u);
+  EXPECT_EQ(out.items[0].shape, ObstacleShape::Sphere);
+  EXPECT_EQ(out.items[1].id, 101u);
+  EXPECT_EQ(out.items[1].pos_W_m, Eigen::Vector3d(1.75, 0, 1));
+  EXPECT_EQ(out.items[1].detection_radius_m, 0.75);
+  // A body not seen for longer than max_age_ms drops out.
+  input.poll(out, lfc::mono_now_ns() + 2'000'000'000LL);
+  EXPECT_EQ(out.count, 1u);
+
+  am.obstacles()[0].radius_m(-1.0);
+  ASSERT_TRUE(arrays.write(am));
+  for (int i = 0; i < 1000 && input.rejected_arrays() == 0; ++i) {
+    input.poll(out, lfc::mono_now_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(input.rejected_arrays(), 1u);
+  EXPECT_STREQ(input.last_error(), "an obstacle's radius_m must be finite and > 0");
+  EXPECT_EQ(out.items[0].radius_m, 0.2) << "the previous array stays";
 }
 
 TEST(Qos, IncompatibleReliabilityIsDetectedByName) {

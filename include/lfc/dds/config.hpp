@@ -18,6 +18,7 @@
 #include "lfc/common/config.hpp"
 #include "lfc/dds/command_validator.hpp"
 #include "lfc/dds/mocap_filter.hpp"
+#include "lfc/dds/obstacle_input.hpp"
 
 #include <string>
 
@@ -46,6 +47,7 @@ struct DdsConfig {
   TopicNames topics;
   MocapConfig mocap;
   CommandLimits command_limits;
+  ObstacleInputConfig obstacles;  // dds.obstacles: obstacle rigid bodies from the mocap
   std::string world_frame_id = "world";  // header.frame_id of published poses
   std::string body_frame_id = "base_link";
 
