@@ -269,14 +269,14 @@ MocapVerdict MocapProcessor::process(const RawPose& raw, MocapSample& out) noexc
     ned_to_enu(raw.pos_m, raw.q, pos, q);
   }
   const std::int64_t capture_ns = mapper_.capture_mono_ns(raw);
-  const bool reacquired_before = validator_.has_last();
+  const bool had_previous = validator_.has_last();
   const std::int64_t prev_capture_ns = validator_.last_capture_ns();
   const MocapVerdict v = validator_.check(pos, q, capture_ns, raw.receive_mono_ns);
   counters_.count(v);
   if (v != MocapVerdict::Accepted) return v;
 
   // A gap longer than reacquire_after_ms restarts the velocity estimate.
-  const bool gap = !reacquired_before || capture_ns - prev_capture_ns > ms_to_ns(cfg_.reacquire_after_ms);
+  const bool gap = !had_previous || capture_ns - prev_capture_ns > ms_to_ns(cfg_.reacquire_after_ms);
   if (gap) {
     kf_.reset(pos, capture_ns);
   } else {
