@@ -45,7 +45,9 @@ TEST(LfcTopic, ListShowsTopicsTypesAndCountsFromAnotherProcess) {
   Child pub(pub_args({"rt/lfc_test/list/pose", "--pose", "0", "0", "1", "--rate", "50", "--count", "1000"}));
   Participant p(test_domain(), default_qos_file());
   Reader<geometry_msgs::msg::PoseStampedPubSubType> sub(p, "rt/lfc_test/list/pose", QosClass::Stream);
-  const auto r = run(tool("list --duration 2"));
+  for (int i = 0; i < 1000 && sub.status().matched.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(sub.status().matched.load(), 1) << "the publisher process is up";
+  const auto r = run(tool("list --duration 3"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   bool found = false;
   for (const auto& l : lines_of(r.out)) {
