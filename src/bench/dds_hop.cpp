@@ -1,0 +1,122 @@
+#include "dds_hop.hpp"
+
+#include "lfc/common/clock.hpp"
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <ctime>
+#include <poll.h>
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+namespace lfc::bench {
+
+namespace {
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+// Reads every pending command character from stdin without blocking. Returns false on 'q'/EOF.
+bool poll_commands(bool& publishing) {
+  for (;;) {
+    pollfd pfd{STDIN_FILENO, POLLIN, 0};
+    const int r = ::poll(&pfd, 1, 0);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return true;
+    char c = 0;
+    const ssize_t n = ::read(STDIN_FILENO, &c, 1);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0 || c == 'q') return false;
+    if (c == 'r') publishing = true;
+    if (c == 'p') publishing = false;
+  }
+}
+}  // namespace
+
+int run_publisher(const PublisherArgs& args) {
+  dds::Participant participant(args.domain_id, args.qos_file);
+  dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> writer(participant, args.topic, dds::QosClass::Stream);
+  if (!writer.wait_for_readers(1, args.match_timeout_ms)) {
+    std::fprintf(stderr, "lfc-bench publish: no reader matched on %s within %d ms\n", args.topic.c_str(),
+                 args.match_timeout_ms);
+    return 1;
+  }
+  geometry_msgs::msg::PoseStamped msg;
+  msg.header().frame_id("world");
+  msg.pose().orientation().w(1.0);
+  msg.pose().position().z(1.0);
+  const auto period_ns = static_cast<std::int64_t>(1e9 / args.rate_hz);
+  bool publishing = !args.start_paused;
+  std::uint64_t sent = 0;
+  timespec next{};
+  ::clock_gettime(CLOCK_MONOTONIC, &next);
+  for (;;) {
+    if (!poll_commands(publishing)) break;
+    if (publishing) {
+      const std::int64_t now = lfc::realtime_now_ns();
+      msg.header().stamp().sec(static_cast<std::int32_t>(now / kNsPerS));
+      msg.header().stamp().nanosec(static_cast<std::uint32_t>(now % kNsPerS));
+      msg.pose().position().x(static_cast<double>(sent % 1000) * 1e-4);  // small moves: never a "jump"
+      if (writer.write(msg)) ++sent;
+    }
+    next.tv_nsec += period_ns;
+    while (next.tv_nsec >= kNsPerS) {
+      next.tv_nsec -= kNsPerS;
+      ++next.tv_sec;
+    }
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
+  }
+  std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
+  return 0;
+}
+
+HopSubscriber::HopSubscriber(dds::Participant& p, const std::string& topic, int priority, std::int64_t limit_us)
+    : reader_(p, topic, dds::QosClass::Stream), priority_(priority), hist_(limit_us) {}
+
+HopSubscriber::~HopSubscriber() { stop(); }
+
+void HopSubscriber::start() {
+  stop_.store(false);
+  thread_ = std::thread([this] { loop(); });
+}
+
+void HopSubscriber::stop() noexcept {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void HopSubscriber::loop() noexcept {
+  if (priority_ > 0) {
+    sched_param sp{};
+    sp.sched_priority = priority_;
+    got_fifo_.store(::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) == 0);
+  }
+  namespace fdds = eprosima::fastdds::dds;
+  fdds::WaitSet waitset;
+  fdds::StatusCondition& cond = reader_.get()->get_statuscondition();
+  cond.set_enabled_statuses(fdds::StatusMask::data_available());
+  waitset.attach_condition(cond);
+  fdds::ConditionSeq active;
+  active.reserve(4);
+  geometry_msgs::msg::PoseStamped sample;
+  sample.header().frame_id().reserve(64);
+  fdds::SampleInfo info;
+  const eprosima::fastrtps::Duration_t timeout(0, 50'000'000);
+  while (!stop_.load(std::memory_order_acquire)) {
+    active.clear();
+    if (waitset.wait(active, timeout) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) continue;
+    while (reader_.take(sample, info)) {
+      const std::int64_t now = lfc::realtime_now_ns();
+      received_.fetch_add(1, std::memory_order_relaxed);
+      if (!recording_.load(std::memory_order_acquire)) continue;
+      const std::int64_t sent = static_cast<std::int64_t>(sample.header().stamp().sec()) * kNsPerS +
+                                static_cast<std::int64_t>(sample.header().stamp().nanosec());
+      hist_.add_ns(now - sent);
+    }
+  }
+  waitset.detach_condition(cond);
+}
+
+}  // namespace lfc::bench

@@ -1,0 +1,76 @@
+#pragma once
+// Stage A, the bare DDS hop: a publisher PROCESS writes geometry_msgs/msg/PoseStamped at a fixed
+// rate, stamping header.stamp with CLOCK_REALTIME just before write(); a subscriber in the
+// benchmark process waits on a WaitSet (as lfcd's mocap input does), takes, and stamps
+// CLOCK_REALTIME right after take. Both use the daemon's QoS profile file, participant profile
+// and the lfc_stream_writer/_reader profiles (best effort, keep last 1) on the daemon's domain,
+// so the transport (shared memory or UDP loopback, whatever the profile selects) is the daemon's.
+// CLOCK_REALTIME is system-wide on one host: the difference is the one-way hop.
+//
+// The publisher is controlled through its stdin, one character per command:
+//   'r' resume publishing   'p' pause   'q' (or EOF) quit
+// It prints "sent N" on stdout when it ends.
+//
+// Threading: the subscriber owns one thread (SCHED_FIFO at the mocap thread's priority); its
+// histogram is read after stop(). Nothing here is used inside lfcd.
+
+#include "histogram.hpp"
+
+#include "lfc/dds/entities.hpp"
+
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <thread>
+
+namespace lfc::bench {
+
+struct PublisherArgs {
+  int domain_id = 0;
+  std::string qos_file;
+  std::string topic;
+  double rate_hz = 100.0;
+  bool start_paused = true;
+  int match_timeout_ms = 15000;
+};
+
+/// `lfc-bench publish ...`: runs the publisher until 'q' or EOF on stdin. Returns the exit code
+/// (0, or 1 when no reader matched within the timeout). Throws lfc::dds::DdsError at start-up.
+int run_publisher(const PublisherArgs& args);
+
+class HopSubscriber {
+ public:
+  /// Creates the reader on `topic`. Throws lfc::dds::DdsError. `priority` 0: SCHED_OTHER.
+  HopSubscriber(dds::Participant& p, const std::string& topic, int priority, std::int64_t limit_us);
+  ~HopSubscriber();
+  HopSubscriber(const HopSubscriber&) = delete;
+  HopSubscriber& operator=(const HopSubscriber&) = delete;
+  HopSubscriber(HopSubscriber&&) = delete;
+  HopSubscriber& operator=(HopSubscriber&&) = delete;
+
+  void start();
+  void stop() noexcept;
+  /// Samples are recorded only while recording (between slices the publisher is paused).
+  void set_recording(bool on) noexcept { recording_.store(on, std::memory_order_release); }
+  [[nodiscard]] bool matched() const noexcept { return reader_.status().matched.load() > 0; }
+  /// Valid after stop().
+  [[nodiscard]] const UsHistogram& histogram() const noexcept { return hist_; }
+  [[nodiscard]] std::uint64_t received() const noexcept { return received_.load(); }
+  [[nodiscard]] bool got_fifo() const noexcept { return got_fifo_.load(); }
+
+ private:
+  void loop() noexcept;
+
+  dds::Reader<geometry_msgs::msg::PoseStampedPubSubType> reader_;
+  int priority_;
+  UsHistogram hist_;
+  std::atomic<bool> recording_{false};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> got_fifo_{false};
+  std::atomic<std::uint64_t> received_{0};
+  std::thread thread_;
+};
+
+}  // namespace lfc::bench

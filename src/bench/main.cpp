@@ -1,0 +1,310 @@
+// lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE] [--domain D]
+//           [--can-period-us U]
+// The latency benchmark's composition root (docs/benchmarks.md): measures, interleaved in slices
+// of one run so every stage sees the same machine,
+//   A  the bare DDS hop: a publisher process (`lfc-bench publish`, this binary) -> a WaitSet
+//      subscriber here, with lfcd's QoS profile file, domain and stream profiles;
+//   C  the wake-up latency of lfc::rt::RtThread periodic loops at each lfcd thread's SCHED_FIFO
+//      priority, next to cyclictest at the same priority and interval;
+// and reports p50/p99/p99.9/max, the ratios and the goals (information only: the exit
+// status is 0 whatever the figures, 2 for a bad command line or config, 1 when a stage cannot
+// run at all).
+
+#include "cyclictest.hpp"
+#include "dds_hop.hpp"
+#include "process.hpp"
+#include "report.hpp"
+#include "wakeup.hpp"
+
+#include "lfc/common/clock.hpp"
+#include "lfc/common/config.hpp"
+#include "lfc/dds/config.hpp"
+#include "lfc/rt/alloc_guard.hpp"
+#include "lfc/rt/thread.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <sys/utsname.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace lfc::bench {
+namespace {
+
+constexpr std::int64_t kWakeLimitUs = 20'000;   // cyclictest -h limit and the loops' histograms
+constexpr std::int64_t kHopLimitUs = 200'000;   // DDS hop / e2e histograms
+const char* const kHopTopic = "rt/lfc_bench/hop_pose";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* const kUsage =
+    "usage: lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE]\n"
+    "                 [--domain D] [--can-period-us U]\n"
+    "  --duration-s N     total run, split into rounds of three slices (DDS hop, lfc loops,\n"
+    "                     cyclictest); default 30, at least 3\n"
+    "  --slice-ms M       slice length, 200..10000, default 1000\n"
+    "  --load             stress-ng loads every CPU and the disk during the run\n"
+    "  --json FILE        write the results as JSON\n"
+    "  --config FILE      lfcd configuration giving domain, QoS file and thread priorities\n"
+    "                     (default: the source tree's config/lfcd.yaml)\n"
+    "  --domain D         DDS domain instead of the config's (0..232)\n"
+    "  --can-period-us U  interval of the CAN loop probe (default 2500: 400 Hz motors output)\n";
+
+struct Options {
+  double duration_s = 30.0;
+  std::int64_t slice_ms = 1000;
+  bool load = false;
+  std::string json_file;
+  std::string config_file = LFC_BENCH_DEFAULT_CONFIG;
+  std::optional<int> domain;
+  std::int64_t can_period_us = 2500;
+};
+
+double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v)) throw UsageError(flag + ": '" + text + "' is not a number");
+  if (v < lo || v > hi) throw UsageError(flag + ": " + text + " is outside [" + std::to_string(static_cast<long long>(lo)) + ", " + std::to_string(static_cast<long long>(hi)) + "]");
+  return v;
+}
+
+Options parse_options(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + ": missing value");
+      return argv[++i];
+    };
+    if (a == "--duration-s") {
+      o.duration_s = parse_number(a, value(), 3, 86400);
+    } else if (a == "--slice-ms") {
+      o.slice_ms = static_cast<std::int64_t>(parse_number(a, value(), 200, 10000));
+    } else if (a == "--load") {
+      o.load = true;
+    } else if (a == "--json") {
+      o.json_file = value();
+    } else if (a == "--config") {
+      o.config_file = value();
+    } else if (a == "--domain") {
+      o.domain = static_cast<int>(parse_number(a, value(), 0, 232));
+    } else if (a == "--can-period-us") {
+      o.can_period_us = static_cast<std::int64_t>(parse_number(a, value(), 100, 100000));
+    } else {
+      throw UsageError("unknown argument '" + a + "'");
+    }
+  }
+  return o;
+}
+
+PublisherArgs parse_publisher(int argc, char** argv) {
+  PublisherArgs p;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) throw UsageError("publish " + a + ": missing value");
+    const std::string v = argv[++i];
+    if (a == "--domain") {
+      p.domain_id = static_cast<int>(parse_number(a, v, 0, 232));
+    } else if (a == "--qos-file") {
+      p.qos_file = v;
+    } else if (a == "--topic") {
+      p.topic = v;
+    } else if (a == "--rate-hz") {
+      p.rate_hz = parse_number(a, v, 1, 10000);
+    } else {
+      throw UsageError("publish: unknown argument '" + a + "'");
+    }
+  }
+  if (p.qos_file.empty() || p.topic.empty()) throw UsageError("publish: --qos-file and --topic are required");
+  return p;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot resolve /proc/self/exe: " + ec.message());
+  return p.string();
+}
+
+struct DaemonSetup {
+  dds::DdsConfig dds;
+  std::vector<std::pair<std::string, rt::ThreadConfig>> threads;
+};
+
+DaemonSetup load_daemon_setup(const std::string& path) {
+  const config::Section root = config::Section::load_file(path);
+  DaemonSetup s;
+  s.dds = dds::DdsConfig::from_section(root.section("dds"));
+  const config::Section threads = root.section("threads");
+  for (const char* key : {"mocap_input", "reference_generator", "position_loop", "can_interface"}) {
+    s.threads.emplace_back(key, rt::ThreadConfig::from_section(threads.section(key)));
+  }
+  return s;
+}
+
+void sleep_ms(std::int64_t ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
+
+int run(const Options& opt) {
+  const DaemonSetup setup = load_daemon_setup(opt.config_file);
+  const int domain = opt.domain.value_or(setup.dds.domain_id);
+  if (!program_in_path("cyclictest")) throw std::runtime_error("cyclictest not found in PATH (Debian package rt-tests)");
+  if (opt.load && !program_in_path("stress-ng")) throw std::runtime_error("--load: stress-ng not found in PATH");
+
+  Results res;
+  res.cpus = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+  utsname un{};
+  if (::uname(&un) == 0) res.kernel = std::string(un.release) + " " + un.machine;
+  res.load = opt.load;
+  res.slice_ms = opt.slice_ms;
+  res.rounds = std::max(1, static_cast<int>(std::lround(opt.duration_s * 1000.0 / static_cast<double>(3 * opt.slice_ms))));
+  res.duration_s = static_cast<double>(res.rounds * 3 * opt.slice_ms) / 1000.0;
+  res.can_backend = "none: this build of lfc-bench measures stages A (DDS hop) and C (loop wake-up) only";
+  res.daemon_note = "the end-to-end stage through lfcd is not part of this run";
+
+  // Probes for stage C: every lfcd thread at its priority; the CAN loop at the output rate.
+  std::vector<std::unique_ptr<LoopProbe>> probes;
+  for (const auto& [name, tc] : setup.threads) {
+    const std::int64_t interval = name == "can_interface" ? opt.can_period_us : tc.period_ns / 1000;
+    if (tc.priority < 1) throw std::runtime_error(opt.config_file + ": threads." + name + ".priority is 0 (SCHED_OTHER): cyclictest needs 1..99");
+    probes.push_back(std::make_unique<LoopProbe>(name, tc, interval, kWakeLimitUs));
+  }
+  (void)rt::lock_process_memory();
+
+  char tmpl[] = "/tmp/lfc-bench-XXXXXX";
+  if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("cannot create a temporary directory in /tmp");
+  const std::string tmpdir = tmpl;
+
+  std::unique_ptr<Child> stress;
+  if (opt.load) {
+    const std::string timeout = std::to_string(static_cast<long long>(res.duration_s) + 60) + "s";
+    stress = std::make_unique<Child>(std::vector<std::string>{"stress-ng", "--cpu", "0", "--io", "1", "--hdd", "1",
+                                                              "--hdd-bytes", "64M", "--temp-path", tmpdir, "--timeout",
+                                                              timeout, "--quiet"},
+                                     ChildOptions{false, "/dev/null", true});
+  }
+
+  // Stage A: the subscriber here, the publisher as a separate process.
+  dds::Participant participant(domain, setup.dds.qos_file);
+  HopSubscriber hop(participant, kHopTopic, setup.threads.front().second.priority, kHopLimitUs);
+  hop.start();
+  ChildOptions pub_opts;
+  pub_opts.stdin_pipe = true;
+  pub_opts.stdout_file = tmpdir + "/publisher.out";
+  Child publisher({self_exe(), "publish", "--domain", std::to_string(domain), "--qos-file", setup.dds.qos_file,
+                   "--topic", kHopTopic, "--rate-hz", "100"},
+                  pub_opts);
+  for (int waited = 0; !hop.matched(); waited += 20) {
+    if (waited > 15000 || !publisher.running() || publisher.wait_for(0)) {
+      throw std::runtime_error("DDS hop: the publisher process did not match within 15 s on domain " +
+                               std::to_string(domain) + " topic " + kHopTopic);
+    }
+    sleep_ms(20);
+  }
+  sleep_ms(300);  // the writer's side of discovery
+
+  std::fprintf(stderr, "lfc-bench: %d rounds of 3 x %lld ms (%s)\n", res.rounds, static_cast<long long>(opt.slice_ms),
+               opt.load ? "with stress-ng load" : "no load");
+  const std::int64_t slice_ns = opt.slice_ms * 1'000'000;
+  for (int round = 0; round < res.rounds; ++round) {
+    // A: DDS hop.
+    hop.set_recording(true);
+    publisher.send("r");
+    sleep_ms(opt.slice_ms);
+    publisher.send("p");
+    sleep_ms(30);  // the last sample in flight
+    hop.set_recording(false);
+
+    // C1: lfc's RT loops, all at once, with the allocation guard armed.
+    rt::alloc_guard::arm();
+    run_rt_slice(probes, slice_ns);
+    rt::alloc_guard::disarm();
+
+    // C2: cyclictest, one process per loop, all at once.
+    std::vector<std::unique_ptr<Child>> cts;
+    std::vector<std::string> files;
+    for (std::size_t i = 0; i < probes.size(); ++i) {
+      CyclictestSpec spec;
+      spec.priority = probes[i]->thread.priority;
+      spec.interval_us = probes[i]->interval_us;
+      spec.loops = std::max<std::int64_t>(1, opt.slice_ms * 1000 / spec.interval_us);
+      spec.limit_us = kWakeLimitUs;
+      spec.histfile = tmpdir + "/ct" + std::to_string(i) + ".hist";
+      files.push_back(spec.histfile);
+      cts.push_back(start_cyclictest(spec));
+    }
+    for (std::size_t i = 0; i < cts.size(); ++i) {
+      const auto st = cts[i]->wait_for(static_cast<int>(opt.slice_ms) + 10000);
+      if (!st) {
+        (void)cts[i]->stop(SIGINT, 2000);
+      } else if (*st != 0) {
+        throw std::runtime_error("cyclictest for " + probes[i]->name + " ended with " + describe_status(*st) +
+                                 " (needs root or CAP_SYS_NICE for SCHED_FIFO)");
+      }
+      parse_cyclictest_histogram(files[i], probes[i]->cyclictest_hist);
+      std::filesystem::remove(files[i]);
+    }
+  }
+
+  publisher.send("q");
+  if (!publisher.wait_for(5000)) (void)publisher.stop(SIGTERM, 2000);
+  hop.stop();
+  if (stress) (void)stress->stop(SIGTERM, 5000);
+
+  res.dds_hop = hop.histogram().summary();
+  res.dds_received = hop.received();
+  for (const auto& p : probes) {
+    res.loops.push_back({p->name, p->thread.priority, p->interval_us, p->got_fifo, p->rt_hist.summary(),
+                         p->cyclictest_hist.summary()});
+  }
+  res.bench_rt_alloc_violations = rt::alloc_guard::counters().violations;
+  evaluate_goals(res);
+  std::fputs(format_table(res).c_str(), stdout);
+  if (!opt.json_file.empty()) {
+    std::ofstream js(opt.json_file);
+    js << format_json(res);
+    if (!js) throw std::runtime_error("--json " + opt.json_file + ": cannot write");
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(tmpdir, ec);
+  return 0;
+}
+
+}  // namespace
+}  // namespace lfc::bench
+
+int main(int argc, char** argv) {
+  using namespace lfc::bench;
+  try {
+    if (argc >= 2 && std::string(argv[1]) == "publish") return run_publisher(parse_publisher(argc, argv));
+    if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    return run(parse_options(argc, argv));
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lfc-bench: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const lfc::config::ConfigError& e) {
+    std::fprintf(stderr, "lfc-bench: bad config: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lfc-bench: %s\n", e.what());
+    return 1;
+  }
+}
