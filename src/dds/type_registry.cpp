@@ -427,10 +427,27 @@ const TypeInfo* find_type_by_ros_name(std::string_view ros_name) {
   return nullptr;
 }
 
+namespace {
+
+/// The IDL text without #include lines: the dependencies follow in the schema itself.
+std::string without_includes(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("#include", 0) == 0) continue;
+    out += line;
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string ros2idl_schema(const TypeInfo& t) {
   const std::string* own = idl_text_for(t.idl_path);
   if (!own) return {};
-  std::string out = *own;
+  std::string out = without_includes(*own);
   std::vector<std::string> deps;
   std::set<std::string> seen{t.idl_path};
   collect_deps(t.idl_path, deps, seen);
@@ -438,7 +455,7 @@ std::string ros2idl_schema(const TypeInfo& t) {
     out += "\n================================================================================\nIDL: ";
     out += d.substr(0, d.size() - 4);  // without ".idl"
     out += '\n';
-    out += *idl_text_for(d);
+    out += without_includes(*idl_text_for(d));
   }
   return out;
 }

@@ -172,6 +172,7 @@ TEST(TypeRegistry, EveryTypeHasItsIdlSchemaWithDependencies) {
     const std::string schema = ros2idl_schema(t);
     const std::string shortname = t.ros_name.substr(t.ros_name.rfind('/') + 1);
     EXPECT_NE(schema.find("struct " + shortname + " {"), std::string::npos) << t.ros_name;
+    EXPECT_EQ(schema.find("#include"), std::string::npos) << t.ros_name;
   }
   const std::string odom = ros2idl_schema(*find_type_by_ros_name("nav_msgs/msg/Odometry"));
   for (const char* dep : {"IDL: std_msgs/msg/Header\n", "IDL: builtin_interfaces/msg/Time\n", "IDL: geometry_msgs/msg/Twist\n",

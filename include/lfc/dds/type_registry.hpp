@@ -44,7 +44,7 @@ const TypeInfo* find_type_by_ros_name(std::string_view ros_name);
 
 /// The "ros2idl" schema for MCAP: the type's IDL followed by each dependency's, separated by
 /// "================================================================================\nIDL: pkg/msg/T\n"
-/// lines, as rosbag2's MCAP storage writes them. #include lines are kept (IDL parsers skip them).
+/// lines, the layout rosbag2 uses. #include lines are dropped: every dependency is in the text.
 std::string ros2idl_schema(const TypeInfo& t);
 
 /// A sample of any registered type, owned (created/deleted through its TopicDataType).
