@@ -1,15 +1,24 @@
-# lfc-bench: the latency benchmark (docs/benchmarks.md). Needs the RT runtime and DDS.
+# lfc-bench: the latency benchmark (docs/benchmarks.md). lfc_bench_core holds the parts without
+# DDS or threads (histograms, cyclictest's output, child processes, the report) so unit tests
+# link only those; the executable adds the DDS hop and the RT-loop probes.
+add_library(lfc_bench_core STATIC
+  histogram.cpp
+  process.cpp
+  cyclictest.cpp
+  report.cpp
+)
+add_library(lfc::bench_core ALIAS lfc_bench_core)
+target_include_directories(lfc_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+lfc_target_warnings(lfc_bench_core)
+
 if(TARGET lfc::rt AND TARGET lfc::dds)
   add_executable(lfc-bench
     main.cpp
-    histogram.cpp
-    process.cpp
-    cyclictest.cpp
     dds_hop.cpp
     wakeup.cpp
-    report.cpp
   )
-  target_link_libraries(lfc-bench PRIVATE lfc::rt lfc::dds lfc::common lfc::rt_alloc_guard Threads::Threads)
+  target_link_libraries(lfc-bench PRIVATE lfc::bench_core lfc::rt lfc::dds lfc::common lfc::rt_alloc_guard
+                                          Threads::Threads)
   target_compile_definitions(lfc-bench PRIVATE LFC_BENCH_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/lfcd.yaml")
   lfc_target_warnings(lfc-bench)
 endif()

@@ -1,0 +1,13 @@
+# Unit tests of the benchmark's arithmetic and parsers (label unit), and a short smoke run of
+# lfc-bench (label bench: not under the sanitizers) checking that every JSON field is produced.
+lfc_test(test_bench_core SOURCES test_histogram.cpp test_cyclictest.cpp test_report.cpp LIBS lfc::bench_core)
+target_compile_definitions(test_bench_core PRIVATE LFC_BENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+if(TARGET lfc-bench)
+  add_test(NAME bench.lfc_bench.smoke
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:lfc-bench> ${CMAKE_CURRENT_BINARY_DIR}/smoke.json)
+  set_tests_properties(bench.lfc_bench.smoke PROPERTIES LABELS bench TIMEOUT 180)
+  add_test(NAME bench.lfc_bench.bad_arguments
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_args_test.sh $<TARGET_FILE:lfc-bench>)
+  set_tests_properties(bench.lfc_bench.bad_arguments PROPERTIES LABELS bench TIMEOUT 60)
+endif()

@@ -1,0 +1,36 @@
+#!/bin/sh
+# Smoke run of lfc-bench: a short run must produce every JSON field (figures are not judged).
+# usage: smoke_test.sh LFC_BENCH JSON_OUT
+set -eu
+bench=$1
+out=$2
+rm -f "$out"
+# A domain of its own, so concurrent DDS tests on the default domain do not see our traffic.
+"$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
+command -v jq >/dev/null || { echo "smoke_test: jq is required (scripts/packages.txt)"; exit 1; }
+fail=0
+check() {  # check JQ_EXPR DESCRIPTION: the expression must evaluate to true
+  if [ "$(jq -r "$1" "$out")" != "true" ]; then
+    echo "smoke_test: FAILED: $2 ($1)"
+    fail=1
+  fi
+}
+P='(.count|type=="number") and (.overflows|type=="number") and (.p50_us|type=="number") and (.p99_us|type=="number") and (.p999_us|type=="number") and (.max_us|type=="number") and (.mean_us|type=="number")'
+check '.tool == "lfc-bench"' "tool name"
+check '(.machine.cpus > 0) and (.machine.kernel|type=="string") and (.machine.load == false) and (.machine.duration_s > 0) and (.machine.slice_ms == 500) and (.machine.rounds >= 1) and (.machine.can_backend|type=="string")' "machine block"
+check ".stages.dds_hop | $P" "dds_hop percentiles"
+check '.stages.dds_hop.count > 0' "dds_hop has samples"
+check '(.stages.e2e == null) or (.stages.e2e | '"$P"')' "e2e percentiles or null"
+check '.stages.e2e_stages | type == "object"' "e2e_stages object"
+check '.dds_received > 0' "dds_received"
+check '.loops | length == 4' "four loops"
+check '[.loops[].name] == ["mocap_input","reference_generator","position_loop","can_interface"]' "loop names"
+check "all(.loops[]; (.priority > 0) and (.interval_us > 0) and (.got_fifo|type==\"boolean\") and (.wakeup | $P) and (.cyclictest | $P) and (.wakeup.count > 0) and (.cyclictest.count > 0) and ((.ratio_p99 == null) or (.ratio_p99|type==\"number\")))" "loop figures"
+check '.ratios | has("e2e_p99_over_dds_p99")' "e2e ratio key"
+check '.ratios.wakeup_p99_over_cyclictest_p99 | keys | length == 4' "per-loop ratios"
+check '(.daemon.ran|type=="boolean") and (.daemon.note|type=="string") and (.daemon|has("cpu_percent_of_one_core")) and (.daemon|has("rss_mib")) and (.daemon|has("peak_rss_mib")) and (.daemon|has("alloc_violations"))' "daemon block"
+check '.bench_rt_alloc_violations | type == "number"' "bench allocation count"
+check '[.goals[].name] == ["e2e_p99_over_dds_p99","wakeup_p99_over_cyclictest_p99.mocap_input","wakeup_p99_over_cyclictest_p99.reference_generator","wakeup_p99_over_cyclictest_p99.position_loop","wakeup_p99_over_cyclictest_p99.can_interface","daemon_cpu_percent_of_one_core","daemon_rss_mib","daemon_rt_alloc_violations"]' "goal names"
+check 'all(.goals[]; (.limit|type=="string") and has("value") and has("pass") and ((.value == null) == (.pass == null)))' "goal entries"
+[ "$fail" = 0 ] && echo "smoke_test: every field present"
+exit "$fail"
