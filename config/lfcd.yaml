@@ -13,6 +13,7 @@ output_mode: attitude
 # From it: the reference trajectory (the virtual leader), duration_s (then HOLD), the vehicle
 # (config/vehicles) and the gains (config/gains: position, attitude and lfc sections).
 mission: experiment_arc
+# mission_duration_s: 60  # optional: s, overrides the scenario's duration_s
 # vehicle: quad_249g      # optional: overrides the mission's vehicle
 # gains: default          # optional: overrides the mission's gains
 
@@ -23,41 +24,45 @@ mission: experiment_arc
 # default 2 x period), miss_fault_after / miss_clear_after (consecutive misses raising / clearing
 # the deadline fault), stack_kib, prefault_kib, lock_memory.
 # The chain is event-driven: a mocap sample wakes mocap_input, which wakes the reference
-# generator, which wakes the position loop, which wakes the CAN interface. Priorities rise
-# toward the bus so a stage never waits behind the one that feeds it. Modest SCHED_FIFO
-# priorities (below the kernel's threaded IRQs at 50) leave the machine usable on one CPU.
+# generator, which wakes the position loop, which wakes the CAN interface. Priorities fall
+# along the chain: on one CPU each stage finishes its cycle before the next one runs (the
+# mocap-to-CAN latency is the sum of the stages either way), so each deadline measures its own
+# stage; with one CPU per thread (cpus: [n]) the order does not matter. Modest SCHED_FIFO
+# priorities (below the kernel's threaded IRQs at 50) leave the machine usable.
+# Deadlines are sized for the one-CPU user-mode-Linux test guest, where a system call costs
+# 150-250 us and a cycle makes about ten; on a companion computer 2000 us is ample.
 threads:
   mocap_input:
     name: lfc-mocap
-    priority: 20
+    priority: 26
     cpus: []
     mode: event
     period_us: 10000          # mocap at 100 Hz
-    deadline_us: 4000         # DDS wake-up to hand-over
+    deadline_us: 8000         # DDS wake-up to hand-over
     event_timeout_us: 20000   # the WaitSet timeout
   reference_generator:
     name: lfc-ref
-    priority: 22
-    cpus: []
-    mode: event
-    period_us: 10000
-    deadline_us: 4000
-    event_timeout_us: 20000   # without mocap the state machine still runs at 50 Hz (failsafes)
-  position_loop:
-    name: lfc-pos
     priority: 24
     cpus: []
     mode: event
     period_us: 10000
-    deadline_us: 4000
+    deadline_us: 8000
+    event_timeout_us: 20000   # without mocap the state machine still runs at 50 Hz (failsafes)
+  position_loop:
+    name: lfc-pos
+    priority: 22
+    cpus: []
+    mode: event
+    period_us: 10000
+    deadline_us: 8000
     event_timeout_us: 30000
   can_interface:
     name: lfc-can
-    priority: 26
+    priority: 20
     cpus: []
     mode: event               # attitude mode: event; motors mode: periodic, period_us <= 2500
     period_us: 10000
-    deadline_us: 4000
+    deadline_us: 8000
     event_timeout_us: 20000   # keeps setpoints flowing (FC timeout 200 ms) when nothing new comes
 
 # The flight state machine and failsafes (defaults from docs field numbers).
@@ -106,8 +111,9 @@ can:
   idle_command: 0.05          # motor command fraction while ARMED on the ground
 
 telemetry:
-  rate_hz: 20                 # odom, reference, setpoint; mode on change and at 1 Hz; health at 2 Hz
+  rate_hz: 10                 # odom, reference, setpoint; mode on change and at 1 Hz; health at 2 Hz
   stats_log_period_s: 10      # one log line per thread with its deadline statistics
+  trajectory_file: ""         # "" = none; else a CSV (lfc-scenario's columns) for scripts/plot-scenario
 
 # DDS (lfc/dds/config.hpp): domain, QoS profile file, topic names, the mocap input chain.
 dds:

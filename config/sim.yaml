@@ -6,7 +6,9 @@
 # `attitude:` gains), the obstacles and the start point (x, y; the vehicle starts on the ground).
 scenario: experiment_arc
 ground_z_m: 0.0            # m, height of the floor in the mocap frame
-physics_rate_hz: 400       # Hz, plant (RK4) and onboard attitude loop
+physics_rate_hz: 400       # Hz, plant (RK4) and the flight controller's onboard attitude loop
+io_rate_hz: 100            # Hz, bus and mocap ticks; the physics runs 400/100 = 4 substeps per tick
+                           # (on the one-CPU test guest a system call costs ~150-250 us)
 obstacles_rate_hz: 10      # Hz, ObstacleArray publication
 trajectory_rate_hz: 50     # Hz, rows of DIR/sim_trajectory.csv (the truth)
 
@@ -22,7 +24,7 @@ can:
   interface: vcan0
   fc_node_id: 10                 # flight controller: ahrs.Solution, onboard attitude loop
   esc_node_ids: [20, 21, 22, 23] # ESC i reports esc_index i and runs RawCommand entry i
-  ahrs_rate_hz: 200              # Hz, ahrs.Solution (>= 200 Hz)
+  ahrs_rate_hz: 200              # Hz, ahrs.Solution (real FCs: >= 200 Hz; the guest demo uses 50)
   esc_status_rate_hz: 10         # Hz, esc.Status per ESC (Sapog: 10 Hz while running)
   esc_timeout_ms: 200            # ms, an ESC stops its motor without a fresh RawCommand (AP_Periph)
   setpoint_timeout_ms: 200       # ms, the FC stops the motors without a fresh AttitudeSetpoint

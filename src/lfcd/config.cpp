@@ -129,6 +129,7 @@ TelemetryConfig telemetry_config_from_section(const Section& s) {
   TelemetryConfig c;
   c.rate_hz = s.number("rate_hz", c.rate_hz, Range{0.1, 200});
   c.stats_log_period_s = s.number("stats_log_period_s", c.stats_log_period_s, kPositive);
+  c.trajectory_file = s.text("trajectory_file", "");
   s.finish();
   return c;
 }

@@ -33,7 +33,8 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   const scenario::Scenario sc = scenario::Scenario::load(mission_path);
   c.mission_name = sc.name;
   c.mission = sc.reference;
-  c.mission_duration_s = sc.duration_s;
+  // mission_duration_s shortens (or lengthens) the scenario's run without another file.
+  c.mission_duration_s = root.number("mission_duration_s", sc.duration_s, Range{1, 3600});
   c.vehicle = root.has("vehicle") ? model::VehicleParams::load(config::resolve_named_file(
                                         root.text("vehicle"), std::string(LFC_SOURCE_DIR) + "/config/vehicles",
                                         root.file(), "vehicle"))

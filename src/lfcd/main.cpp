@@ -31,7 +31,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -154,7 +156,7 @@ int run(int argc, char** argv) {
   const std::vector<rt::ThreadMonitor*> watched{&mocap_thread.monitor(), &reference_thread.monitor(),
                                                 &position_thread.monitor(), &can_thread.monitor()};
   const std::vector<const rt::ThreadMonitor*> monitors(watched.begin(), watched.end());
-  Telemetry telemetry(participant, cfg, {mocap, reference, command, bus, transitions, mocap_reader, monitors});
+  Telemetry telemetry(participant, cfg, {mocap, reference, command, bus, transitions, obstacles, mocap_reader, monitors});
 
   // Downstream first, so every stage finds its consumer running.
   can_thread.start();
@@ -172,10 +174,17 @@ int run(int argc, char** argv) {
   const std::int64_t watchdog_period_ns = notifier.watchdog_interval_us() * 500;  // half the interval
   std::int64_t next_watchdog = start_ns, next_stats = start_ns + static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
   bool guard_armed = false;
-  const timespec tick{0, 100'000'000};
+  const timespec no_wait{0, 0};
+  std::int64_t next_tick = start_ns;
   for (;;) {
+    // A fixed 10 Hz tick, then a non-blocking look for SIGINT/SIGTERM (a blocking sigtimedwait
+    // returned at once on the user-mode-Linux test kernel and made this loop spin).
+    next_tick += 100'000'000;
+    const timespec until{static_cast<time_t>(next_tick / 1'000'000'000), static_cast<long>(next_tick % 1'000'000'000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {
+    }
     siginfo_t info;
-    const int sig = sigtimedwait(&signals, &info, &tick);
+    const int sig = sigtimedwait(&signals, &info, &no_wait);
     if (sig == SIGINT || sig == SIGTERM) {
       spdlog::info("signal {}: stopping (explicit stop commands first)", sig == SIGINT ? "SIGINT" : "SIGTERM");
       break;

@@ -111,6 +111,8 @@ SimConfig SimConfig::from_section(const Section& root) {
   c.scenario = scenario::Scenario::load(scenario_path);
   c.ground_z_m = root.number("ground_z_m", 0.0, Range{-10, 10});
   c.physics_rate_hz = root.number("physics_rate_hz", c.physics_rate_hz, Range{100, 2000});
+  c.io_rate_hz = root.number("io_rate_hz", c.io_rate_hz, Range{50, 2000});
+  if (c.io_rate_hz > c.physics_rate_hz) throw root.error("io_rate_hz", "must not exceed physics_rate_hz");
   c.obstacles_rate_hz = root.number("obstacles_rate_hz", c.obstacles_rate_hz, Range{0.1, 100});
   c.trajectory_rate_hz = root.number("trajectory_rate_hz", c.trajectory_rate_hz, Range{1, 500});
   if (root.has("mocap")) {

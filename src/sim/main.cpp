@@ -173,8 +173,11 @@ int run(int argc, char** argv) {
   geometry_msgs::msg::PoseStamped pose_msg;
   lfc_msgs::msg::ObstacleArray obstacle_msg;
 
-  const double dt_s = 1.0 / cfg.physics_rate_hz;
-  const auto tick_ns = static_cast<std::int64_t>(1e9 * dt_s);
+  // I/O ticks at io_rate_hz (bus in/out, mocap capture); the plant and the onboard attitude loop
+  // run physics_rate_hz / io_rate_hz substeps per tick, so a slow machine pays for few syscalls.
+  const int substeps = std::max(1, static_cast<int>(std::lround(cfg.physics_rate_hz / cfg.io_rate_hz)));
+  const double dt_s = 1.0 / (cfg.io_rate_hz * substeps);
+  const auto tick_ns = static_cast<std::int64_t>(1e9 / cfg.io_rate_hz);
   const auto mocap_period_ns = static_cast<std::int64_t>(1e9 / cfg.mocap.rate_hz);
   const auto obstacle_period_ns = static_cast<std::int64_t>(1e9 / cfg.obstacles_rate_hz);
   const auto traj_period_ns = static_cast<std::int64_t>(1e9 / cfg.trajectory_rate_hz);
@@ -239,7 +242,7 @@ int run(int argc, char** argv) {
 
     // Bus in, plant, bus out.
     bus.receive(vehicle, t_s, now_ns);
-    vehicle.step(t_s, dt_s);
+    for (int k = 0; k < substeps; ++k) vehicle.step(t_s + k * dt_s, dt_s);
     if (vehicle.source() != last_source) {
       const char* names[] = {"none (motors stopped)", "attitude setpoints", "raw ESC commands"};
       std::fprintf(stderr, "lfc-sim: t=%.2f motors driven by %s\n", t_s, names[static_cast<int>(vehicle.source())]);

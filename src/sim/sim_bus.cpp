@@ -4,7 +4,12 @@
 #include "lfc/can/dronecan/frames.hpp"
 #include "lfc/common/clock.hpp"
 
+#include <linux/can.h>
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace lfc::sim {
@@ -29,14 +34,31 @@ void SimBus::send(const Msg& m, std::uint8_t src, std::uint8_t priority) noexcep
   std::array<can::Frame, dronecan::kMaxTransferFrames> frames{};
   const std::uint8_t tid = tids_[node_slot(src)].next(Msg::kDtid);
   const std::size_t n = dronecan::encode_frames(m, priority, src, tid, frames);
+  // One sendmmsg() for the whole transfer: on the one-CPU test guest every system call costs
+  // tens of microseconds, and ahrs.Solution is five frames.
+  std::array<can_frame, dronecan::kMaxTransferFrames> raw{};
+  std::array<iovec, dronecan::kMaxTransferFrames> iov{};
+  std::array<mmsghdr, dronecan::kMaxTransferFrames> msgs{};
   for (std::size_t i = 0; i < n; ++i) {
-    if (socket_.send(frames[i]) == can::IoStatus::ok) {
-      ++stats_.tx_frames;
-    } else {
-      ++stats_.tx_failures;
-      return;  // the rest of a multi-frame transfer is useless without this frame
-    }
+    raw[i].can_id = (frames[i].id & CAN_EFF_MASK) | CAN_EFF_FLAG;
+    raw[i].len = frames[i].len;
+    std::memcpy(raw[i].data, frames[i].data, frames[i].len);
+    iov[i].iov_base = &raw[i];
+    iov[i].iov_len = sizeof(can_frame);
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
   }
+  std::size_t done = 0;
+  while (done < n) {
+    const int r = ::sendmmsg(socket_.fd(), msgs.data() + done, static_cast<unsigned>(n - done), MSG_DONTWAIT);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) {
+      ++stats_.tx_failures;  // the rest of a multi-frame transfer is useless without this frame
+      return;
+    }
+    done += static_cast<std::size_t>(r);
+  }
+  stats_.tx_frames += n;
 }
 
 void SimBus::receive(VehicleSim& vehicle, double now_s, std::int64_t now_ns) noexcept {

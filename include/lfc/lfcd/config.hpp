@@ -38,6 +38,9 @@ struct CanConfig {
 struct TelemetryConfig {
   double rate_hz = 20.0;        ///< odom, reference, setpoint, mode, health publication rate
   double stats_log_period_s = 10.0;  ///< a one-line thread statistics log every so often
+  /// "" = none; else a CSV in lfc-scenario's trajectory.csv format (scripts/plot-scenario
+  /// draws it), one row per telemetry tick while the vehicle is armed.
+  std::string trajectory_file;
 };
 
 /// Parsers of the daemon's own sections (each calls finish() on its section).

@@ -59,7 +59,8 @@ struct SimConfig {
   std::string file;
   scenario::Scenario scenario;     ///< vehicle, gains (onboard attitude loop), obstacles, start
   double ground_z_m = 0.0;
-  double physics_rate_hz = 400.0;
+  double physics_rate_hz = 400.0;  ///< plant and onboard attitude loop
+  double io_rate_hz = 100.0;       ///< bus and mocap ticks (physics runs substeps in between)
   double obstacles_rate_hz = 10.0;
   double trajectory_rate_hz = 50.0;
   MocapSimConfig mocap;

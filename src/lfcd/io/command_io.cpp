@@ -19,6 +19,11 @@ CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, 
       override_(override_out),
       can_wake_(can_wake) {
   override_.write(ov_);
+  waitset_.attach_condition(commands_in_.condition());
+  auto& obstacle_condition = obstacles_in_.get()->get_statuscondition();
+  obstacle_condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+  waitset_.attach_condition(obstacle_condition);
+  waitset_.attach_condition(wake_);
 }
 
 CommandIo::~CommandIo() { stop(); }
@@ -27,12 +32,14 @@ void CommandIo::start() { thread_ = std::thread([this] { loop(); }); }
 
 void CommandIo::stop() {
   stop_.store(true);
+  wake_.set_trigger_value(true);
   if (thread_.joinable()) thread_.join();
 }
 
 void CommandIo::set_shutdown() noexcept {
   // Written from the supervisor; the loop copies it into every override it writes afterwards.
   shutdown_.store(true);
+  wake_.set_trigger_value(true);
 }
 
 void CommandIo::poll_obstacles() {
@@ -97,7 +104,9 @@ void CommandIo::loop() {
       answers_.pop();
     }
     poll_obstacles();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    eprosima::fastdds::dds::ConditionSeq active;
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+    wake_.set_trigger_value(false);
   }
 }
 

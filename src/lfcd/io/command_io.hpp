@@ -6,7 +6,8 @@
 //   - answers from the state machine -> rt/lfc/command_ack (with the reason when rejected); an
 //     accepted disarm clears the kill override;
 //   - rt/lfc/obstacles -> ObstacleBuffer (bad arrays are reported and ignored).
-// Threading: its own std::thread, polling every poll_period; start()/stop() from main.
+// Threading: its own std::thread, blocked on a DDS WaitSet (commands, obstacles, a guard for
+// shutdown), so a command is handled as soon as it arrives; start()/stop() from main.
 
 #include "lfc/dds/command_subscriber.hpp"
 #include "lfc/dds/entities.hpp"
@@ -15,6 +16,9 @@
 #include "threads/reference_generator/reference_generator.hpp"
 
 #include "lfc_msgs/msg/ObstacleArrayPubSubTypes.h"
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include <atomic>
 #include <thread>
@@ -50,6 +54,8 @@ class CommandIo {
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> stop_{false};
   std::thread thread_;
+  eprosima::fastdds::dds::WaitSet waitset_;
+  eprosima::fastdds::dds::GuardCondition wake_;
   lfc_msgs::msg::ObstacleArray obstacle_msg_;
   std::uint64_t bad_obstacles_ = 0;
 };

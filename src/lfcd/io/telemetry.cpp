@@ -4,7 +4,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 namespace lfc::lfcd {
 
@@ -26,7 +30,37 @@ dds::FlightModeKind mode_of(flight::State s, flight::Failsafe f) {
 }  // namespace
 
 Telemetry::Telemetry(dds::Participant& participant, const DaemonConfig& config, Sources sources)
-    : cfg_(config), src_(std::move(sources)), pub_(participant, config.dds) {}
+    : cfg_(config), src_(std::move(sources)), pub_(participant, config.dds) {
+  if (!cfg_.telemetry.trajectory_file.empty()) {
+    csv_.open(cfg_.telemetry.trajectory_file);
+    if (!csv_) throw std::runtime_error("telemetry.trajectory_file: cannot write '" + cfg_.telemetry.trajectory_file + "'");
+    csv_ << "t_s,ideal_x_m,ideal_y_m,ideal_z_m,ref_x_m,ref_y_m,ref_z_m,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,"
+            "roll_rad,pitch_rad,yaw_rad,vob_x_mps,vob_y_mps,vob_z_mps,obs0_x_m,obs0_y_m,obs0_z_m,"
+            "motor0,motor1,motor2,motor3\n";
+  }
+}
+
+void Telemetry::write_row(std::int64_t now_ns, const ReferenceState& r, const AttitudeCommand& c) {
+  if (!csv_.is_open() || r.state == flight::State::kDisarmed || r.state == flight::State::kKilled) return;
+  if (csv_t0_ns_ == 0) csv_t0_ns_ = now_ns;
+  const Eigen::Matrix3d R = eigq(r.mocap_q_WB).toRotationMatrix();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  ObstacleBuffer ob;
+  Arr3 o{0.0, 0.0, 0.0};
+  if (src_.obstacles.read(ob) > 0 && ob.count > 0) o = ob.items[0].pos_W_m;
+  char line[640];
+  std::snprintf(line, sizeof line,
+                "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f\n",
+                static_cast<double>(now_ns - csv_t0_ns_) * 1e-9, r.ideal_pos_W_m[0], r.ideal_pos_W_m[1],
+                r.ideal_pos_W_m[2], r.pos_W_m[0], r.pos_W_m[1], r.pos_W_m[2], r.mocap_pos_W_m[0], r.mocap_pos_W_m[1],
+                r.mocap_pos_W_m[2], r.mocap_vel_W_mps[0], r.mocap_vel_W_mps[1], r.mocap_vel_W_mps[2], roll, pitch, yaw,
+                r.obstacle_vel_W_mps[0], r.obstacle_vel_W_mps[1], r.obstacle_vel_W_mps[2], o[0], o[1], o[2],
+                c.thrust_fraction, c.thrust_fraction, c.thrust_fraction, c.thrust_fraction);
+  csv_ << line;
+}
 
 Telemetry::~Telemetry() { stop(); }
 
@@ -155,6 +189,7 @@ void Telemetry::loop() {
     }
     AttitudeCommand c;
     if (src_.command.read(c) > 0) {
+      write_row(now, r, c);
       dds::SetpointOut sp;
       sp.stamp_ns = c.stamp_ns;
       sp.thrust_N = c.thrust_N;

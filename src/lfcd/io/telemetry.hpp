@@ -14,6 +14,7 @@
 #include "threads/reference_generator/reference_generator.hpp"
 
 #include <atomic>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -27,6 +28,7 @@ class Telemetry {
     rt::LatestValue<AttitudeCommand>& command;
     rt::LatestValue<BusHealth>& bus;
     TransitionQueue& transitions;
+    rt::LatestValue<ObstacleBuffer>& obstacles;
     const dds::MocapReader& mocap_reader;
     std::vector<const rt::ThreadMonitor*> monitors;
   };
@@ -45,6 +47,7 @@ class Telemetry {
   void loop();
   void publish_mode(const ReferenceState& r, flight::Reason reason);
   void publish_health(std::int64_t now_ns);
+  void write_row(std::int64_t now_ns, const ReferenceState& r, const AttitudeCommand& c);
 
   const DaemonConfig& cfg_;
   Sources src_;
@@ -52,6 +55,8 @@ class Telemetry {
   std::atomic<bool> stop_{false};
   std::atomic<flight::State> last_state_{flight::State::kDisarmed};
   std::thread thread_;
+  std::ofstream csv_;
+  std::int64_t csv_t0_ns_ = 0;
 };
 
 }  // namespace lfc::lfcd

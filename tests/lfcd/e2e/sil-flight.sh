@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# tests/lfcd/e2e/sil-flight.sh BIN_DIR OUT_DIR [SCENARIO...]: one software-in-the-loop flight,
+# lfc-sim and lfcd as two processes over DDS and vcan0. Run it where vcan0 exists (inside
+# scripts/vcan-run). Used by scripts/demo and by the vcan end-to-end tests.
+#
+# Environment: SIL_MISSION_S (mission duration, default the scenario's), SIL_FAULT ("" or a
+# lfc-sim stdin fault command sent mid-mission), SIL_FAULT_AT_S (seconds into the mission, 10),
+# SIL_KILL=1 (kill instead of landing), SIL_RECORD=1 (MCAP recording with lfc-topic).
+# Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
+# sim_trajectory.csv, commands.log, flight.mcap}. Exit 0 when the sequence ran (the callers judge
+# the figures), 1 when a process died or a command was refused.
+set -uo pipefail
+bin=$1 out=$2
+root=$(cd "$(dirname "$0")/../../.." && pwd)
+mkdir -p "$out"
+cd "$root"
+# Guest settings: every system call costs 150-250 us in the one-CPU user-mode-Linux guest, whose
+# CPU is shared with the host's other work, so ahrs.Solution runs at 50 Hz instead of 200 and the
+# arming check accepts a mocap rate down to 50 Hz; everything else is the shipped configuration.
+sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
+    -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #" \
+    -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: 50 #" \
+    ${SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $SIL_MISSION_S@"} \
+    config/lfcd.yaml > "$out/lfcd.yaml"
+sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 50 #' config/sim.yaml > "$out/sim.yaml"
+
+log() { echo "[$(date +%T)] $*" | tee -a "$out/commands.log" >&2; }
+rm -f "$out/sim.in"; mkfifo "$out/sim.in"
+exec 3<>"$out/sim.in"
+"$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 > "$out/sim.log" 2>&1 &
+sim=$!
+sleep 2
+"$bin/lfcd" --config "$out/lfcd.yaml" > "$out/lfcd.log" 2>&1 &
+daemon=$!
+rec=""
+if [ "${SIL_RECORD:-0}" = 1 ]; then
+  "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" > "$out/record.log" 2>&1 &
+  rec=$!
+fi
+status=0
+cmd() {  # cmd KIND: sends one command, waits for its ack
+  if "$bin/lfc-topic" pub rt/lfc/command --command "$1" --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+    log "$1 accepted"
+  else
+    log "$1 REFUSED"; status=1
+  fi
+}
+mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition matching REGEX
+  local deadline=$(( $(date +%s) + $2 ))
+  while [ "$(date +%s)" -lt "$deadline" ]; do
+    grep -qE "transition $1" "$out/lfcd.log" && return 0
+    kill -0 $daemon 2>/dev/null || return 1
+    sleep 0.5
+  done
+  return 1
+}
+sleep 6
+for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
+  if "$bin/lfc-topic" pub rt/lfc/command --command arm --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+    log "arm accepted"; break
+  fi
+  log "arm refused (attempt $attempt), retrying"; sleep 3
+  [ $attempt = 5 ] && status=1
+done
+cmd takeoff
+mode_is "TAKEOFF -> HOLD" 40 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
+sleep 3
+cmd start_trajectory
+if [ -n "${SIL_FAULT:-}" ]; then
+  sleep "${SIL_FAULT_AT_S:-10}"
+  log "fault: $SIL_FAULT"; echo "$SIL_FAULT" >&3
+fi
+if [ "${SIL_KILL:-0}" = 1 ]; then
+  sleep 5
+  cmd kill
+  sleep 2
+else
+  mission_s=$(awk '/^duration_s:/ {print $2}' config/sim-scenarios/experiment_arc.yaml)
+  # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
+  mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $(( ${SIL_MISSION_S:-$mission_s} + 60 )) || { log "mission never ended"; status=1; }
+  grep -qE "transition (MISSION|HOLD) -> HOLD|MISSION -> HOLD" "$out/lfcd.log" && ! grep -qE "transition [A-Z]* -> (LAND|DISARMED)" "$out/lfcd.log" && cmd land
+  mode_is "[A-Z]* -> DISARMED" 60 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
+fi
+sleep 1
+[ -n "$rec" ] && { kill -INT $rec 2>/dev/null; wait $rec; }
+kill -TERM $daemon; wait $daemon; drc=$?
+log "lfcd exit status $drc"; [ $drc = 0 ] || status=1
+kill -TERM $sim; wait $sim
+exec 3>&-
+exit $status
