@@ -75,11 +75,11 @@ TEST(Mcap, TruncatedFileIsRefusedByName) {
     McapWriter w(p);
     w.close();
   }
-  auto b = bytes_of(p);
-  b.resize(b.size() - 3);
+  const auto b = bytes_of(p);
+  ASSERT_GT(b.size(), 3u);
   {
     std::ofstream o(p, std::ios::binary | std::ios::trunc);
-    o.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    o.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size() - 3));  // cut the tail
   }
   try {
     (void)read_mcap(p);
