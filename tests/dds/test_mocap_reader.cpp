@@ -22,7 +22,9 @@ thread_local std::uint64_t t_allocations = 0;
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// From libasan (sanitizer/allocator_interface.h, not shipped with every compiler install).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace {
 void count_hook(const volatile void*, std::size_t) {
   if (t_counting) ++t_allocations;
