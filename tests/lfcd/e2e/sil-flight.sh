@@ -22,6 +22,8 @@ cd "$root"
 # starting a command tool stalls mocap delivery for 100-200 ms there). Everything else is the
 # shipped configuration. The deadline-miss failsafe is raised to SIL_MISS_LIMIT (200) per second:
 # the guest misses 8 ms deadlines whenever the host is busy (the misses are still counted).
+# SIL_RT_PRIORITY=N overrides the four threads' SCHED_FIFO priorities (0 = SCHED_OTHER: on an
+# overloaded one-CPU guest FIFO threads starve the simulator that feeds them).
 sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #" \
     -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${SIL_MIN_RATE_HZ:-20} #" \
@@ -34,6 +36,9 @@ sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${SIL_LOST_MS:-1000} #" \
     ${SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $SIL_MISSION_S@"} \
     config/lfcd.yaml > "$out/lfcd.yaml"
+if [ -n "${SIL_RT_PRIORITY:-}" ]; then
+  sed -i -E "s/^    priority: [0-9]+/    priority: $SIL_RT_PRIORITY/" "$out/lfcd.yaml"
+fi
 sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' config/sim.yaml > "$out/sim.yaml"
 
 log() { echo "[$(date +%T)] $*" | tee -a "$out/commands.log" >&2; }
@@ -41,14 +46,17 @@ rm -f "$out/sim.in"; mkfifo "$out/sim.in"
 exec 3<>"$out/sim.in"
 "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 > "$out/sim.log" 2>&1 &
 sim=$!
+rec=""
+if [ "${SIL_RECORD:-0}" = 1 ]; then
+  # Started before the daemon so its discovery burst is over before arming; a few topics only.
+  "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
+    rt/lfc/reference rt/lfc/mode rt/lfc/obstacles > "$out/record.log" 2>&1 &
+  rec=$!
+  sleep 4
+fi
 sleep 2
 "$bin/lfcd" --config "$out/lfcd.yaml" > "$out/lfcd.log" 2>&1 &
 daemon=$!
-rec=""
-if [ "${SIL_RECORD:-0}" = 1 ]; then
-  "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" > "$out/record.log" 2>&1 &
-  rec=$!
-fi
 status=0
 cmd() {  # cmd KIND: sends one command, waits for its ack
   if "$bin/lfc-topic" pub rt/lfc/command --command "$1" --ack-timeout 10 >> "$out/commands.log" 2>&1; then
@@ -69,12 +77,17 @@ mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition match
 sleep 6
 for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
   if "$bin/lfc-topic" pub rt/lfc/command --command arm --ack-timeout 10 >> "$out/commands.log" 2>&1; then
-    log "arm accepted"; break
+    log "arm accepted"
+    if "$bin/lfc-topic" pub rt/lfc/command --command takeoff --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+      log "takeoff accepted"; break
+    fi
+    log "takeoff refused (attempt $attempt)"
+  else
+    log "arm refused (attempt $attempt), retrying"
   fi
-  log "arm refused (attempt $attempt), retrying"; sleep 3
+  sleep 3
   [ $attempt = 5 ] && status=1
 done
-cmd takeoff
 mode_is "TAKEOFF -> HOLD" 40 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
 sleep 3
 cmd start_trajectory
