@@ -8,8 +8,8 @@ bin=$1 out=$2 kind=$3
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out"; mkdir -p "$out"
 case "$kind" in
-  normal) SIL_MISSION_S=45 "$here/sil-flight.sh" "$bin" "$out"; rc=$? ;;
-  mocap_cut) SIL_MISSION_S=45 SIL_FAULT="mocap_dropout" SIL_FAULT_AT_S=10 "$here/sil-flight.sh" "$bin" "$out"; rc=$? ;;
+  normal) LFC_SIL_MISSION_S=45 "$here/sil-flight.sh" "$bin" "$out"; rc=$? ;;
+  mocap_cut) LFC_SIL_MISSION_S=45 LFC_SIL_FAULT="mocap_dropout" LFC_SIL_FAULT_AT_S=10 "$here/sil-flight.sh" "$bin" "$out"; rc=$? ;;
   *) echo "unknown kind $kind" >&2; exit 2 ;;
 esac
 fail=0

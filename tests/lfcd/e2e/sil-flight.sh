@@ -3,9 +3,9 @@
 # lfc-sim and lfcd as two processes over DDS and vcan0. Run it where vcan0 exists (inside
 # scripts/vcan-run). Used by scripts/demo and by the vcan end-to-end tests.
 #
-# Environment: SIL_MISSION_S (mission duration, default the scenario's), SIL_FAULT ("" or a
-# lfc-sim stdin fault command sent mid-mission), SIL_FAULT_AT_S (seconds into the mission, 10),
-# SIL_KILL=1 (kill instead of landing), SIL_RECORD=1 (MCAP recording with lfc-topic).
+# Environment: LFC_SIL_MISSION_S (mission duration, default the scenario's), LFC_SIL_FAULT ("" or a
+# lfc-sim stdin fault command sent mid-mission), LFC_SIL_FAULT_AT_S (seconds into the mission, 10),
+# LFC_SIL_KILL=1 (kill instead of landing), LFC_SIL_RECORD=1 (MCAP recording with lfc-topic).
 # Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
 # sim_trajectory.csv, commands.log, flight.mcap}. Exit 0 when the sequence ran (the callers judge
 # the figures), 1 when a process died or a command was refused.
@@ -17,27 +17,27 @@ cd "$root"
 # Guest settings: every system call costs 150-250 us in the one-CPU user-mode-Linux guest, whose
 # CPU is shared with the host's other work (a loaded host left the guest ~20 Hz of mocap), so:
 # ahrs.Solution at 25 Hz instead of 200, telemetry at 2 Hz, the CAN keep-alive at 50 ms, the
-# arming check accepts a mocap rate down to SIL_MIN_RATE_HZ (20), the mocap reader samples up
-# to 300 ms old, ahrs.Solution up to 500 ms old, and the mocap failsafes trip at SIL_STALE_MS / SIL_LOST_MS (250 / 1000 ms:
+# arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap reader samples up
+# to 300 ms old, ahrs.Solution up to 500 ms old, and the mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1000 ms:
 # starting a command tool stalls mocap delivery for 100-200 ms there). Everything else is the
-# shipped configuration. The deadline-miss failsafe is raised to SIL_MISS_LIMIT (200) per second:
+# shipped configuration. The deadline-miss failsafe is raised to LFC_SIL_MISS_LIMIT (200) per second:
 # the guest misses 8 ms deadlines whenever the host is busy (the misses are still counted).
-# SIL_RT_PRIORITY=N overrides the four threads' SCHED_FIFO priorities (0 = SCHED_OTHER: on an
+# LFC_SIL_RT_PRIORITY=N overrides the four threads' SCHED_FIFO priorities (0 = SCHED_OTHER: on an
 # overloaded one-CPU guest FIFO threads starve the simulator that feeds them).
 sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #" \
-    -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${SIL_MIN_RATE_HZ:-20} #" \
+    -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${LFC_SIL_MIN_RATE_HZ:-20} #" \
     -e "s#^  rate_hz: 10  #  rate_hz: 2   #" \
     -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: 20000#event_timeout_us: 50000#" \
     -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #" \
-    -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${SIL_MISS_LIMIT:-200} #" \
+    -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #" \
     -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: 500 #" \
-    -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${SIL_STALE_MS:-250} #" \
-    -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${SIL_LOST_MS:-1000} #" \
-    ${SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $SIL_MISSION_S@"} \
+    -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #" \
+    -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1000} #" \
+    ${LFC_SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $LFC_SIL_MISSION_S@"} \
     config/lfcd.yaml > "$out/lfcd.yaml"
-if [ -n "${SIL_RT_PRIORITY:-}" ]; then
-  sed -i -E "s/^    priority: [0-9]+/    priority: $SIL_RT_PRIORITY/" "$out/lfcd.yaml"
+if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
+  sed -i -E "s/^    priority: [0-9]+/    priority: $LFC_SIL_RT_PRIORITY/" "$out/lfcd.yaml"
 fi
 sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' config/sim.yaml > "$out/sim.yaml"
 
@@ -47,7 +47,7 @@ exec 3<>"$out/sim.in"
 "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 > "$out/sim.log" 2>&1 &
 sim=$!
 rec=""
-if [ "${SIL_RECORD:-0}" = 1 ]; then
+if [ "${LFC_SIL_RECORD:-0}" = 1 ]; then
   # Started before the daemon so its discovery burst is over before arming; a few topics only.
   "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
     rt/lfc/reference rt/lfc/mode rt/lfc/obstacles > "$out/record.log" 2>&1 &
@@ -91,18 +91,18 @@ done
 mode_is "TAKEOFF -> HOLD" 40 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
 sleep 3
 cmd start_trajectory
-if [ -n "${SIL_FAULT:-}" ]; then
-  sleep "${SIL_FAULT_AT_S:-10}"
-  log "fault: $SIL_FAULT"; echo "$SIL_FAULT" >&3
+if [ -n "${LFC_SIL_FAULT:-}" ]; then
+  sleep "${LFC_SIL_FAULT_AT_S:-10}"
+  log "fault: $LFC_SIL_FAULT"; echo "$LFC_SIL_FAULT" >&3
 fi
-if [ "${SIL_KILL:-0}" = 1 ]; then
+if [ "${LFC_SIL_KILL:-0}" = 1 ]; then
   sleep 5
   cmd kill
   sleep 2
 else
   mission_s=$(awk '/^duration_s:/ {print $2}' config/sim-scenarios/experiment_arc.yaml)
   # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
-  mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $(( ${SIL_MISSION_S:-$mission_s} + 60 )) || { log "mission never ended"; status=1; }
+  mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $(( ${LFC_SIL_MISSION_S:-$mission_s} + 60 )) || { log "mission never ended"; status=1; }
   grep -qE "transition (MISSION|HOLD) -> HOLD|MISSION -> HOLD" "$out/lfcd.log" && ! grep -qE "transition [A-Z]* -> (LAND|DISARMED)" "$out/lfcd.log" && cmd land
   mode_is "[A-Z]* -> DISARMED" 60 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
 fi
