@@ -69,9 +69,12 @@ void CanInterface::cycle(rt::CycleContext& ctx) noexcept {
     sent = send_motors(c, dt_s);
   }
   if (sent) sent_.fetch_add(1, std::memory_order_relaxed);
+  // Only the first command built on a new mocap sample measures the chain (commands from the
+  // generator's timeout cycles reuse an old sample and would count its age).
   if (have && c.seq != last_seq_) {
     last_seq_ = c.seq;
-    if (sent && c.mocap_receive_ns > 0) latency_.record(mono_now_ns() - c.mocap_receive_ns);
+    if (sent && c.mocap_receive_ns > last_mocap_ns_) latency_.record(mono_now_ns() - c.mocap_receive_ns);
+    if (c.mocap_receive_ns > last_mocap_ns_) last_mocap_ns_ = c.mocap_receive_ns;
   }
   update_health(now);
   if (have) ctx.input_stamp_ns = c.stamp_ns;

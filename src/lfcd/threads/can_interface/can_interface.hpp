@@ -54,6 +54,7 @@ class CanInterface {
   std::atomic<std::uint64_t> stops_{0};
   std::atomic<std::uint64_t> sent_{0};
   std::uint64_t last_seq_ = 0;
+  std::int64_t last_mocap_ns_ = 0;
   std::int64_t last_cycle_ns_ = 0;
   std::array<std::uint32_t, kMaxEscs> err_base_{};
   std::int64_t err_window_start_ns_ = 0;
