@@ -639,6 +639,12 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// Debian's libfastrtps 2.9.1 deletes RTPSReaders with a mismatched sized delete (see
+// tests/dds/asan_options.cpp); only that ASan check is off in sanitizer builds.
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#endif
+
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -1,4 +1,4 @@
-lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp LIBS lfc::msgs)
+lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp asan_options.cpp LIBS lfc::msgs)
 
 # Pure cores, no DDS traffic.
 lfc_test(test_mocap_filter SOURCES test_mocap_filter.cpp LIBS lfc::dds)
@@ -7,7 +7,7 @@ lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cp
 # DDS traffic: in-process and with lfc-topic in other processes. Each CTest entry picks a domain
 # from its pid (test_support.hpp).
 foreach(t test_dds_pubsub test_mocap_reader test_lfc_topic)
-  lfc_test(${t} SOURCES ${t}.cpp LIBS lfc::dds TIMEOUT 180)
+  lfc_test(${t} SOURCES ${t}.cpp asan_options.cpp LIBS lfc::dds TIMEOUT 180)
   add_dependencies(${t} lfc-topic)
   target_compile_definitions(${t} PRIVATE
     LFC_TOPIC_BIN="$<TARGET_FILE:lfc-topic>"
