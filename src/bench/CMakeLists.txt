@@ -11,13 +11,14 @@ add_library(lfc::bench_core ALIAS lfc_bench_core)
 target_include_directories(lfc_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 lfc_target_warnings(lfc_bench_core)
 
-if(TARGET lfc::rt AND TARGET lfc::dds)
+if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can)
   add_executable(lfc-bench
     main.cpp
     dds_hop.cpp
     wakeup.cpp
+    e2e.cpp
   )
-  target_link_libraries(lfc-bench PRIVATE lfc::bench_core lfc::rt lfc::dds lfc::common lfc::rt_alloc_guard
+  target_link_libraries(lfc-bench PRIVATE lfc::bench_core lfc::rt lfc::dds lfc::can lfc::common lfc::rt_alloc_guard
                                           Threads::Threads)
   target_compile_definitions(lfc-bench PRIVATE LFC_BENCH_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/lfcd.yaml")
   lfc_target_warnings(lfc-bench)

@@ -11,6 +11,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
+#include <vector>
 
 namespace lfc::bench {
 
@@ -49,6 +50,8 @@ int run_publisher(const PublisherArgs& args) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / args.rate_hz);
   bool publishing = !args.start_paused;
   std::uint64_t sent = 0;
+  std::vector<std::int64_t> stamps;
+  if (args.log_stamps) stamps.reserve(std::size_t{1} << 22);
   timespec next{};
   ::clock_gettime(CLOCK_MONOTONIC, &next);
   for (;;) {
@@ -58,7 +61,10 @@ int run_publisher(const PublisherArgs& args) {
       msg.header().stamp().sec(static_cast<std::int32_t>(now / kNsPerS));
       msg.header().stamp().nanosec(static_cast<std::uint32_t>(now % kNsPerS));
       msg.pose().position().x(static_cast<double>(sent % 1000) * 1e-4);  // small moves: never a "jump"
-      if (writer.write(msg)) ++sent;
+      if (writer.write(msg)) {
+        ++sent;
+        if (args.log_stamps && stamps.size() < stamps.capacity()) stamps.push_back(now);
+      }
     }
     next.tv_nsec += period_ns;
     while (next.tv_nsec >= kNsPerS) {
@@ -68,6 +74,7 @@ int run_publisher(const PublisherArgs& args) {
     while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
     }
   }
+  for (const std::int64_t s : stamps) std::printf("s %lld\n", static_cast<long long>(s));
   std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
   return 0;
 }

@@ -9,7 +9,7 @@
 //
 // The publisher is controlled through its stdin, one character per command:
 //   'r' resume publishing   'p' pause   'q' (or EOF) quit
-// It prints "sent N" on stdout when it ends.
+// It prints "sent N" on stdout when it ends (and, with log_stamps, one "s NS" line per sample).
 //
 // Threading: the subscriber owns one thread (SCHED_FIFO at the mocap thread's priority); its
 // histogram is read after stop(). Nothing here is used inside lfcd.
@@ -34,6 +34,7 @@ struct PublisherArgs {
   double rate_hz = 100.0;
   bool start_paused = true;
   int match_timeout_ms = 15000;
+  bool log_stamps = false;  // print every send stamp as "s NS" when it ends (stage B)
 };
 
 /// `lfc-bench publish ...`: runs the publisher until 'q' or EOF on stdin. Returns the exit code

@@ -1,17 +1,21 @@
 // lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE] [--domain D]
-//           [--can-period-us U]
+//           [--can-period-us U] [--daemon PATH [--daemon-config FILE]]
 // The latency benchmark's composition root (docs/benchmarks.md): measures, interleaved in slices
 // of one run so every stage sees the same machine,
 //   A  the bare DDS hop: a publisher process (`lfc-bench publish`, this binary) -> a WaitSet
 //      subscriber here, with lfcd's QoS profile file, domain and stream profiles;
 //   C  the wake-up latency of lfc::rt::RtThread periodic loops at each lfcd thread's SCHED_FIFO
 //      priority, next to cyclictest at the same priority and interval;
+//   B  (with --daemon PATH) lfcd end to end: a second publisher process on lfcd's mocap topic,
+//      lfcd's four RT threads, the CAN frame seen by a raw socket on lfcd's interface; plus
+//      lfcd's CPU time, resident memory and RT-loop allocation count (e2e.hpp);
 // and reports p50/p99/p99.9/max, the ratios and the goals (information only: the exit
 // status is 0 whatever the figures, 2 for a bad command line or config, 1 when a stage cannot
 // run at all).
 
 #include "cyclictest.hpp"
 #include "dds_hop.hpp"
+#include "e2e.hpp"
 #include "process.hpp"
 #include "report.hpp"
 #include "wakeup.hpp"
@@ -50,16 +54,19 @@ struct UsageError : std::runtime_error {
 
 const char* const kUsage =
     "usage: lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE]\n"
-    "                 [--domain D] [--can-period-us U]\n"
-    "  --duration-s N     total run, split into rounds of three slices (DDS hop, lfc loops,\n"
-    "                     cyclictest); default 30, at least 3\n"
+    "                 [--domain D] [--can-period-us U] [--daemon PATH [--daemon-config FILE]]\n"
+    "  --duration-s N     total run, split into rounds of slices (DDS hop, [lfcd,] lfc\n"
+    "                     loops, cyclictest); default 30, at least 3\n"
     "  --slice-ms M       slice length, 200..10000, default 1000\n"
     "  --load             stress-ng loads every CPU and the disk during the run\n"
     "  --json FILE        write the results as JSON\n"
     "  --config FILE      lfcd configuration giving domain, QoS file and thread priorities\n"
     "                     (default: the source tree's config/lfcd.yaml)\n"
     "  --domain D         DDS domain instead of the config's (0..232)\n"
-    "  --can-period-us U  interval of the CAN loop probe (default 2500: 400 Hz motors output)\n";
+    "  --can-period-us U  interval of the CAN loop probe (default 2500: 400 Hz motors output)\n"
+    "  --daemon PATH      also run stage B through this lfcd binary (needs SocketCAN: natively on\n"
+    "                     vcan, else under scripts/vcan-run); rounds get a fourth slice\n"
+    "  --daemon-config F  lfcd's configuration (default: --config)\n";
 
 struct Options {
   double duration_s = 30.0;
@@ -69,6 +76,8 @@ struct Options {
   std::string config_file = LFC_BENCH_DEFAULT_CONFIG;
   std::optional<int> domain;
   std::int64_t can_period_us = 2500;
+  std::string daemon;
+  std::string daemon_config;
 };
 
 double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
@@ -104,12 +113,18 @@ Options parse_options(int argc, char** argv) {
       o.config_file = value();
     } else if (a == "--domain") {
       o.domain = static_cast<int>(parse_number(a, value(), 0, 232));
+    } else if (a == "--daemon") {
+      o.daemon = value();
+    } else if (a == "--daemon-config") {
+      o.daemon_config = value();
     } else if (a == "--can-period-us") {
       o.can_period_us = static_cast<std::int64_t>(parse_number(a, value(), 100, 100000));
     } else {
       throw UsageError("unknown argument '" + a + "'");
     }
   }
+  if (!o.daemon_config.empty() && o.daemon.empty()) throw UsageError("--daemon-config needs --daemon");
+  if (o.daemon_config.empty()) o.daemon_config = o.config_file;
   return o;
 }
 
@@ -127,6 +142,8 @@ PublisherArgs parse_publisher(int argc, char** argv) {
       p.topic = v;
     } else if (a == "--rate-hz") {
       p.rate_hz = parse_number(a, v, 1, 10000);
+    } else if (a == "--log-stamps") {
+      p.log_stamps = v == "1";
     } else {
       throw UsageError("publish: unknown argument '" + a + "'");
     }
@@ -144,6 +161,7 @@ std::string self_exe() {
 
 struct DaemonSetup {
   dds::DdsConfig dds;
+  std::string can_interface;
   std::vector<std::pair<std::string, rt::ThreadConfig>> threads;
 };
 
@@ -151,6 +169,7 @@ DaemonSetup load_daemon_setup(const std::string& path) {
   const config::Section root = config::Section::load_file(path);
   DaemonSetup s;
   s.dds = dds::DdsConfig::from_section(root.section("dds"));
+  s.can_interface = root.section("can").text("interface");
   const config::Section threads = root.section("threads");
   for (const char* key : {"mocap_input", "reference_generator", "position_loop", "can_interface"}) {
     s.threads.emplace_back(key, rt::ThreadConfig::from_section(threads.section(key)));
@@ -172,10 +191,14 @@ int run(const Options& opt) {
   if (::uname(&un) == 0) res.kernel = std::string(un.release) + " " + un.machine;
   res.load = opt.load;
   res.slice_ms = opt.slice_ms;
-  res.rounds = std::max(1, static_cast<int>(std::lround(opt.duration_s * 1000.0 / static_cast<double>(3 * opt.slice_ms))));
-  res.duration_s = static_cast<double>(res.rounds * 3 * opt.slice_ms) / 1000.0;
-  res.can_backend = "none: this build of lfc-bench measures stages A (DDS hop) and C (loop wake-up) only";
-  res.daemon_note = "the end-to-end stage through lfcd is not part of this run";
+  res.slices_per_round = opt.daemon.empty() ? 3 : 4;
+  res.rounds = std::max(1, static_cast<int>(std::lround(opt.duration_s * 1000.0 /
+                                                        static_cast<double>(res.slices_per_round * opt.slice_ms))));
+  res.duration_s = static_cast<double>(res.rounds * res.slices_per_round * opt.slice_ms) / 1000.0;
+  res.can_backend =
+      "none: stage B not requested (--daemon PATH); lfcd has no in-memory CAN backend, so on a kernel "
+      "without CAN stage B runs only inside scripts/vcan-run";
+  res.daemon_note = "stage B (lfcd end to end) not run: give --daemon PATH";
 
   // Probes for stage C: every lfcd thread at its priority; the CAN loop at the output rate.
   std::vector<std::unique_ptr<LoopProbe>> probes;
@@ -218,8 +241,20 @@ int run(const Options& opt) {
   }
   sleep_ms(300);  // the writer's side of discovery
 
-  std::fprintf(stderr, "lfc-bench: %d rounds of 3 x %lld ms (%s)\n", res.rounds, static_cast<long long>(opt.slice_ms),
+  std::fprintf(stderr, "lfc-bench: %d rounds of %d x %lld ms (%s)\n", res.rounds, res.slices_per_round, static_cast<long long>(opt.slice_ms),
                opt.load ? "with stress-ng load" : "no load");
+  std::unique_ptr<DaemonStage> daemon;
+  if (!opt.daemon.empty()) {
+    const DaemonSetup lfcd = load_daemon_setup(opt.daemon_config);
+    try {
+      daemon = std::make_unique<DaemonStage>(DaemonStageConfig{opt.daemon, opt.daemon_config, self_exe(), tmpdir,
+                                                               lfcd.can_interface, lfcd.dds.qos_file,
+                                                               lfcd.dds.topics.mocap_pose, lfcd.dds.domain_id});
+    } catch (const can::CanError& e) {
+      throw std::runtime_error(std::string("stage B needs SocketCAN: ") + e.what() +
+                               " (on a kernel without CAN: scripts/vcan-run -- lfc-bench ...)");
+    }
+  }
   const std::int64_t slice_ns = opt.slice_ms * 1'000'000;
   for (int round = 0; round < res.rounds; ++round) {
     // A: DDS hop.
@@ -229,6 +264,9 @@ int run(const Options& opt) {
     publisher.send("p");
     sleep_ms(30);  // the last sample in flight
     hop.set_recording(false);
+
+    // B: lfcd end to end.
+    if (daemon) daemon->run_slice(opt.slice_ms);
 
     // C1: lfc's RT loops, all at once, with the allocation guard armed.
     rt::alloc_guard::arm();
@@ -264,6 +302,7 @@ int run(const Options& opt) {
   publisher.send("q");
   if (!publisher.wait_for(5000)) (void)publisher.stop(SIGTERM, 2000);
   hop.stop();
+  if (daemon) daemon->finish(res);
   if (stress) (void)stress->stop(SIGTERM, 5000);
 
   res.dds_hop = hop.histogram().summary();

@@ -1,7 +1,8 @@
 #pragma once
 // The benchmark's results, the table printed at the end and the JSON file (--json).
 // JSON layout (every key is always present; a figure that was not measured is null):
-//   { "tool", "machine": {cpus, kernel, load, duration_s, slice_ms, rounds, can_backend},
+//   { "tool", "machine": {cpus, kernel, load, duration_s, slice_ms, rounds, slices_per_round,
+//                  can_backend},
 //     "stages": { "dds_hop": P, "e2e": P, "e2e_stages": {name: P, ...} },
 //     "loops": [ {name, priority, interval_us, "wakeup": P, "cyclictest": P, "ratio_p99"} ],
 //     "ratios": { "e2e_p99_over_dds_p99", "wakeup_p99_over_cyclictest_p99": {loop: r} },
@@ -44,6 +45,7 @@ struct Results {
   double duration_s = 0.0;
   std::int64_t slice_ms = 0;
   int rounds = 0;
+  int slices_per_round = 3;  // A, [B,] C1 (lfc loops), C2 (cyclictest)
   std::string can_backend;  // what carried the CAN stage, or why none did
   Percentiles dds_hop;
   std::uint64_t dds_received = 0;
