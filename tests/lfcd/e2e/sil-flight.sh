@@ -18,7 +18,7 @@ cd "$root"
 # CPU is shared with the host's other work (a loaded host left the guest ~20 Hz of mocap), so:
 # ahrs.Solution at 25 Hz instead of 200, telemetry at 2 Hz, the CAN keep-alive at 50 ms, the
 # arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap reader samples up
-# to 300 ms old, ahrs.Solution up to 500 ms old, and the mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1000 ms:
+# to 300 ms old, ahrs.Solution up to 1500 ms old (the simulator itself stalls for up to 0.5 s there), and the mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1500 ms:
 # starting a command tool stalls mocap delivery for 100-200 ms there). Everything else is the
 # shipped configuration. The deadline-miss failsafe is raised to LFC_SIL_MISS_LIMIT (200) per second:
 # the guest misses 8 ms deadlines whenever the host is busy (the misses are still counted).
@@ -31,9 +31,9 @@ sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: 20000#event_timeout_us: 50000#" \
     -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #" \
     -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #" \
-    -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: 500 #" \
+    -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #" \
     -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #" \
-    -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1000} #" \
+    -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1500} #" \
     ${LFC_SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $LFC_SIL_MISSION_S@"} \
     config/lfcd.yaml > "$out/lfcd.yaml"
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
