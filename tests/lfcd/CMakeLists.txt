@@ -15,7 +15,8 @@ set_tests_properties(lfcd.systemd_verify PROPERTIES LABELS unit TIMEOUT 60)
 # End to end (label vcan; run inside scripts/vcan-run): the paper's experiment flown by lfcd and
 # lfc-sim over DDS and vcan0 (check_flight.sh asserts: no collision, landed, touchdown speed,
 # no heap allocation in the RT loops), and the mocap-cut failsafe.
-if(TARGET lfcd AND TARGET lfc-sim AND TARGET lfc-topic)
+# lfc-sim and lfc-topic land in the same bin directory (lfc-sim is defined after this file).
+if(TARGET lfcd)
   add_test(NAME lfcd.e2e.experiment_flight
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/check_flight.sh $<TARGET_FILE_DIR:lfcd> ${CMAKE_CURRENT_BINARY_DIR}/e2e-flight normal)
   set_tests_properties(lfcd.e2e.experiment_flight PROPERTIES LABELS vcan TIMEOUT 420)
