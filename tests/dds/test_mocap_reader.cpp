@@ -14,24 +14,18 @@
 #include <limits>
 
 // Every heap allocation goes through malloc (operator new included). This executable counts
-// the calls made on a thread while t_counting is set: through the sanitizer allocator's hook in
-// ASan builds, otherwise by replacing malloc/calloc/realloc and forwarding to glibc.
+// the calls made on a thread while t_counting is set by replacing malloc/calloc/realloc and
+// forwarding to glibc (not in ASan builds, whose allocator is ASan's).
 namespace {
 thread_local bool t_counting = false;
 thread_local std::uint64_t t_allocations = 0;
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-// From libasan (sanitizer/allocator_interface.h, not shipped with every compiler install).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
-                                                         void (*free_hook)(const volatile void*));
-namespace {
-void count_hook(const volatile void*, std::size_t) {
-  if (t_counting) ++t_allocations;
-}
-const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(count_hook, nullptr);
-}  // namespace
+// ASan owns malloc: no counting in sanitizer builds (kHeapCounted below); the default build counts.
+constexpr bool kHeapCounted = false;
 #else
+constexpr bool kHeapCounted = true;
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
 extern "C" void* __libc_realloc(void*, std::size_t);
@@ -125,10 +119,13 @@ TEST_F(Fixture, PosesFromAnotherProcessArriveAtTheirRateWithoutHeapUseOnTheTakeP
   // The counter itself sees an allocation (so a zero below means something).
   t_allocations = 0;
   t_counting = true;
-  auto* probe = new std::string(100, 'x');
+  void* (*volatile alloc)(std::size_t) = std::malloc;  // volatile: the call cannot be elided
+  void* probe = alloc(100);
   t_counting = false;
-  delete probe;
-  ASSERT_GE(t_allocations, 1u);
+  std::free(probe);
+  if (kHeapCounted) {
+    ASSERT_GE(t_allocations, 1u);
+  }
   // WHEN the RT loop runs for 200 more samples
   t_allocations = 0;
   t_counting = true;
@@ -139,7 +136,9 @@ TEST_F(Fixture, PosesFromAnotherProcessArriveAtTheirRateWithoutHeapUseOnTheTakeP
   t_counting = false;
   // THEN none of them allocated on this thread, and the rate monitor sees ~100 Hz
   ASSERT_EQ(more, 200);
-  EXPECT_EQ(t_allocations, 0u) << "heap allocations on the mocap thread's wait/take path";
+  if (kHeapCounted) {
+    EXPECT_EQ(t_allocations, 0u) << "heap allocations on the mocap thread's wait/take path";
+  }
   EXPECT_EQ(s.measured_pos_W_m, Eigen::Vector3d(1, 2, 0.5));
   const auto st = reader.processor().status(lfc::mono_now_ns());
   EXPECT_GT(st.rate_hz, 60.0);
