@@ -11,3 +11,10 @@ if(TARGET lfc-bench)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_args_test.sh $<TARGET_FILE:lfc-bench>)
   set_tests_properties(bench.lfc_bench.bad_arguments PROPERTIES LABELS bench TIMEOUT 60)
 endif()
+# Stage B through lfcd needs SocketCAN: labelled vcan too, so it runs in scripts/test's vcan stage.
+if(TARGET lfc-bench AND TARGET lfcd)
+  add_test(NAME bench.lfc_bench.e2e_smoke
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:lfc-bench> ${CMAKE_CURRENT_BINARY_DIR}/smoke_e2e.json
+                   $<TARGET_FILE:lfcd>)
+  set_tests_properties(bench.lfc_bench.e2e_smoke PROPERTIES LABELS "bench;vcan" TIMEOUT 300)
+endif()

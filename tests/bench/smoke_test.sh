@@ -1,12 +1,17 @@
 #!/bin/sh
 # Smoke run of lfc-bench: a short run must produce every JSON field (figures are not judged).
-# usage: smoke_test.sh LFC_BENCH JSON_OUT
+# usage: smoke_test.sh LFC_BENCH JSON_OUT [LFCD]   (with LFCD: stage B too, needs vcan0)
 set -eu
 bench=$1
 out=$2
+daemon=${3:-}
 rm -f "$out"
 # A domain of its own, so concurrent DDS tests on the default domain do not see our traffic.
-"$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
+if [ -n "$daemon" ]; then
+  "$bench" --duration-s 4 --slice-ms 500 --domain 97 --daemon "$daemon" --json "$out"
+else
+  "$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
+fi
 command -v jq >/dev/null || { echo "smoke_test: jq is required (scripts/packages.txt)"; exit 1; }
 fail=0
 check() {  # check JQ_EXPR DESCRIPTION: the expression must evaluate to true
@@ -17,7 +22,13 @@ check() {  # check JQ_EXPR DESCRIPTION: the expression must evaluate to true
 }
 P='(.count|type=="number") and (.overflows|type=="number") and (.p50_us|type=="number") and (.p99_us|type=="number") and (.p999_us|type=="number") and (.max_us|type=="number") and (.mean_us|type=="number")'
 check '.tool == "lfc-bench"' "tool name"
-check '(.machine.cpus > 0) and (.machine.kernel|type=="string") and (.machine.load == false) and (.machine.duration_s > 0) and (.machine.slice_ms == 500) and (.machine.rounds >= 1) and (.machine.can_backend|type=="string")' "machine block"
+if [ -n "$daemon" ]; then
+  check ".stages.e2e | $P" "e2e percentiles"
+  check '.stages.e2e.count > 0' "e2e has samples"
+  check '(.daemon.ran == true) and (.daemon.cpu_percent_of_one_core|type=="number") and (.daemon.rss_mib|type=="number")' "daemon figures"
+  check '.ratios.e2e_p99_over_dds_p99 | type == "number"' "e2e ratio"
+fi
+check '(.machine.cpus > 0) and (.machine.kernel|type=="string") and (.machine.load == false) and (.machine.duration_s > 0) and (.machine.slice_ms == 500) and (.machine.rounds >= 1) and (.machine.slices_per_round >= 3) and (.machine.can_backend|type=="string")' "machine block"
 check ".stages.dds_hop | $P" "dds_hop percentiles"
 check '.stages.dds_hop.count > 0' "dds_hop has samples"
 check '(.stages.e2e == null) or (.stages.e2e | '"$P"')' "e2e percentiles or null"
