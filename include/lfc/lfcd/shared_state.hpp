@@ -107,6 +107,7 @@ struct BusHealth {
   bool escs_online = false;
   bool escs_healthy = false;
   std::int64_t ahrs_age_ns = 0;
+  std::int64_t ahrs_stamp_ns = 0;  ///< monotonic receive time of the last ahrs.Solution (0 = none)
   std::uint8_t esc_count = 0;
   std::array<EscHealth, kMaxEscs> escs{};
   bool fc_node_online = false;
@@ -114,7 +115,7 @@ struct BusHealth {
   std::uint32_t rx_malformed = 0;
   std::uint32_t tx_failures = 0;
   bool link_up = true;
-  std::int64_t stamp_ns = 0;
+  std::int64_t stamp_ns = 0;  ///< the CAN cycle's clock reading these figures were computed at
 };
 
 /// Bypass of the chain for the two things that must not wait for the next mocap sample.

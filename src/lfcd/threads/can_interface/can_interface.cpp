@@ -84,6 +84,7 @@ void CanInterface::update_health(std::int64_t now_ns) noexcept {
   BusHealth h;
   const std::int64_t ahrs_ns = node_.ahrs_stamp_ns();
   h.ahrs_age_ns = ahrs_ns > 0 ? now_ns - ahrs_ns : -1;
+  h.ahrs_stamp_ns = ahrs_ns;
   const bool ahrs_fresh = ahrs_ns > 0 && static_cast<double>(now_ns - ahrs_ns) <= cfg_.can.ahrs_timeout_ms * 1e6;
   const auto& fc = node_.nodes().entry(cfg_.can.fc_node_id);
   h.fc_node_online = fc.seen && static_cast<double>(now_ns - fc.last_ns) <= cfg_.can.node_offline_ms * 1e6;

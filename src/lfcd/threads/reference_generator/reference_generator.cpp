@@ -1,6 +1,7 @@
 #include "reference_generator.hpp"
 
 #include "lfc/common/clock.hpp"
+#include "lfc/lfcd/bus_freshness.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +9,6 @@
 namespace lfc::lfcd {
 
 namespace {
-
-constexpr std::int64_t kBusStale_ns = 500'000'000;  // a CAN thread this quiet cannot vouch for the bus
 
 bool to_flight_command(dds::CommandKind k, flight::Command& out) noexcept {
   switch (k) {
@@ -37,10 +36,10 @@ flight::Inputs ReferenceGenerator::inputs(std::int64_t now_ns, const MocapState&
   in.mocap_rate_hz = m.rate_hz;
   in.pos_W_m = eig(m.pos_W_m);
   in.vel_W_mps = m.vel_valid ? eig(m.vel_W_mps) : Eigen::Vector3d::Zero();
-  const bool bus_fresh = b.stamp_ns > 0 && now_ns - b.stamp_ns < kBusStale_ns;
-  in.attitude_online = bus_fresh && b.attitude_online;
-  in.escs_online = bus_fresh && b.escs_online;
-  in.escs_healthy = bus_fresh && b.escs_healthy;
+  const BusView bus = judge_bus(b, now_ns, cfg_.can.ahrs_timeout_ms);
+  in.attitude_online = bus.attitude_online;
+  in.escs_online = bus.escs_online;
+  in.escs_healthy = bus.escs_healthy;
   SupervisorState sup;
   if (buf_.supervisor.read(sup) > 0) in.deadline_misses = sup.deadline_misses;
   in.mission_loaded = true;

@@ -1,0 +1,46 @@
+#pragma once
+// How the reference generator judges the CAN interface's last BusHealth report (pure logic).
+//
+// The report is computed at the CAN cycle's start (BusHealth::stamp_ns) and read later by the
+// reference generator on its own cycle, so its age is the CAN thread's cycle time plus however
+// long the thread was preempted or slept. Two rules, both on CLOCK_MONOTONIC:
+//  - the attitude controller counts as online only while the last ahrs.Solution is younger than
+//    the configured ahrs timeout, measured at the reader's now (not the reporter's);
+//  - a report older than the stale limit vouches for nothing (ESCs, attitude): the limit is
+//    kBusReportStale_ns (500 ms) or the ahrs timeout when that is longer. A fixed 500 ms limit
+//    below a longer configured ahrs timeout declared a controller offline whose data was
+//    within its own timeout, whenever one CAN cycle (preempted on a one-CPU machine) took
+//    more than 500 ms.
+// Threading: pure functions, no state. RT-safe.
+
+#include "lfc/lfcd/shared_state.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace lfc::lfcd {
+
+inline constexpr std::int64_t kBusReportStale_ns = 500'000'000;
+
+/// What the state machine may believe about the bus at now_ns.
+struct BusView {
+  bool attitude_online = false;
+  bool escs_online = false;
+  bool escs_healthy = false;
+};
+
+/// Judges report `b` at now_ns with the configured ahrs timeout (ms). RT-safe.
+[[nodiscard]] inline BusView judge_bus(const BusHealth& b, std::int64_t now_ns, double ahrs_timeout_ms) noexcept {
+  const auto ahrs_timeout_ns = static_cast<std::int64_t>(ahrs_timeout_ms * 1e6);
+  const std::int64_t stale_ns = std::max(kBusReportStale_ns, ahrs_timeout_ns);
+  BusView v;
+  const bool report_fresh = b.stamp_ns > 0 && now_ns - b.stamp_ns < stale_ns;
+  if (!report_fresh) return v;
+  const bool ahrs_fresh = b.ahrs_stamp_ns > 0 && now_ns - b.ahrs_stamp_ns <= ahrs_timeout_ns;
+  v.attitude_online = b.attitude_online && ahrs_fresh;
+  v.escs_online = b.escs_online;
+  v.escs_healthy = b.escs_healthy;
+  return v;
+}
+
+}  // namespace lfc::lfcd
