@@ -3,7 +3,8 @@
 # lfc-sim and lfcd as two processes over DDS and vcan0. Run it where vcan0 exists (inside
 # scripts/vcan-run). Used by scripts/demo and by the vcan end-to-end tests.
 #
-# Environment: LFC_SIL_MISSION_S (mission duration, default the scenario's), LFC_SIL_FAULT ("" or a
+# Environment: LFC_SIL_SCENARIO (config/sim-scenarios name flown by both processes, default
+# experiment_arc), LFC_SIL_MISSION_S (mission duration, default the scenario's), LFC_SIL_FAULT ("" or a
 # lfc-sim stdin fault command sent mid-mission), LFC_SIL_FAULT_AT_S (seconds into the mission, 10),
 # LFC_SIL_KILL=1 (kill instead of landing), LFC_SIL_RECORD=1 (MCAP recording with lfc-topic).
 # Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
@@ -14,6 +15,7 @@ bin=$1 out=$2
 root=$(cd "$(dirname "$0")/../../.." && pwd)
 mkdir -p "$out"
 cd "$root"
+scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 # Guest settings: every system call costs 150-250 us in the one-CPU user-mode-Linux guest, whose
 # CPU is shared with the host's other work (a loaded host left the guest ~20 Hz of mocap), so:
 # ahrs.Solution at 25 Hz instead of 200, telemetry at 2 Hz, the CAN keep-alive at 50 ms, the
@@ -34,14 +36,17 @@ sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #" \
     -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #" \
     -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1500} #" \
-    ${LFC_SIL_MISSION_S:+-e "s@^mission: experiment_arc@mission: experiment_arc\nmission_duration_s: $LFC_SIL_MISSION_S@"} \
+    -e "s@^mission: experiment_arc\$@mission: $scenario@" \
+    ${LFC_SIL_MISSION_S:+-e "s@^mission: $scenario\$@mission: $scenario\nmission_duration_s: $LFC_SIL_MISSION_S@"} \
     config/lfcd.yaml > "$out/lfcd.yaml"
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
   sed -i -E "s/^    priority: [0-9]+/    priority: $LFC_SIL_RT_PRIORITY/" "$out/lfcd.yaml"
 fi
-sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' config/sim.yaml > "$out/sim.yaml"
+sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' -e "s#^scenario: experiment_arc\$#scenario: $scenario#" config/sim.yaml > "$out/sim.yaml"
 
 log() { echo "[$(date +%T)] $*" | tee -a "$out/commands.log" >&2; }
+# The command tool (at nice 19 it no longer discovered the daemon within its 3 s in the guest).
+topic() { "$bin/lfc-topic" "$@"; }
 rm -f "$out/sim.in"; mkfifo "$out/sim.in"
 exec 3<>"$out/sim.in"
 "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 > "$out/sim.log" 2>&1 &
@@ -49,7 +54,7 @@ sim=$!
 rec=""
 if [ "${LFC_SIL_RECORD:-0}" = 1 ]; then
   # Started before the daemon so its discovery burst is over before arming; a few topics only.
-  "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
+  topic --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
     rt/lfc/reference rt/lfc/mode rt/lfc/obstacles > "$out/record.log" 2>&1 &
   rec=$!
   sleep 4
@@ -59,7 +64,7 @@ sleep 2
 daemon=$!
 status=0
 cmd() {  # cmd KIND: sends one command, waits for its ack
-  if "$bin/lfc-topic" pub rt/lfc/command --command "$1" --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+  if topic pub rt/lfc/command --command "$1" --ack-timeout 10 >> "$out/commands.log" 2>&1; then
     log "$1 accepted"
   else
     log "$1 REFUSED"; status=1
@@ -76,9 +81,9 @@ mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition match
 }
 sleep 6
 for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
-  if "$bin/lfc-topic" pub rt/lfc/command --command arm --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+  if topic pub rt/lfc/command --command arm --ack-timeout 10 >> "$out/commands.log" 2>&1; then
     log "arm accepted"
-    if "$bin/lfc-topic" pub rt/lfc/command --command takeoff --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+    if topic pub rt/lfc/command --command takeoff --ack-timeout 10 >> "$out/commands.log" 2>&1; then
       log "takeoff accepted"; break
     fi
     log "takeoff refused (attempt $attempt)"
@@ -100,7 +105,7 @@ if [ "${LFC_SIL_KILL:-0}" = 1 ]; then
   cmd kill
   sleep 2
 else
-  mission_s=$(awk '/^duration_s:/ {print $2}' config/sim-scenarios/experiment_arc.yaml)
+  mission_s=$(awk '/^duration_s:/ {print $2}' config/sim-scenarios/$scenario.yaml)
   # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
   mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $(( ${LFC_SIL_MISSION_S:-$mission_s} + 60 )) || { log "mission never ended"; status=1; }
   grep -qE "transition (MISSION|HOLD) -> HOLD|MISSION -> HOLD" "$out/lfcd.log" && ! grep -qE "transition [A-Z]* -> (LAND|DISARMED)" "$out/lfcd.log" && cmd land
