@@ -213,17 +213,22 @@ TEST(ThreadMonitorConcurrency, SnapshotsWhileRecordingAreMonotonicAndFinalIsExac
   ThreadMonitor m(c, clock);
   const std::uint64_t n = lfc::rt::test::scaled(1'000'000);
   std::atomic<bool> done{false};
+  std::atomic<bool> reading{false};
   std::uint64_t backwards = 0;
   std::uint64_t snapshots = 0;
   std::thread reader([&] {
     std::uint64_t last = 0;
-    while (!done.load(std::memory_order_acquire)) {
+    do {
       const auto st = m.snapshot();
       if (st.cycles < last) ++backwards;
       last = st.cycles;
       ++snapshots;
-    }
+      reading.store(true, std::memory_order_release);
+    } while (!done.load(std::memory_order_acquire));
   });
+  // The writer starts only once the reader is taking snapshots, so they overlap however the
+  // scheduler places the two threads.
+  while (!reading.load(std::memory_order_acquire)) std::this_thread::yield();
   for (std::uint64_t i = 0; i < n; ++i) {
     CycleSample s;
     s.planned_ns = static_cast<std::int64_t>(i) * kMs;
