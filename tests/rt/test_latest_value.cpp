@@ -54,11 +54,11 @@ TEST(LatestValue, WriteSignalsTheAttachedEvent) {
   EXPECT_GT(ev.last_signal_ns(), 0);
 }
 
-// One writer, three readers, millions of writes of a 10-word value: no reader ever sees a torn
+// One writer, three readers hammering one LatestValue<State, Slots>: no reader ever sees a torn
 // value, versions never go backwards, and the version always matches the value's own sequence.
-TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
-  const std::uint64_t n = scaled(2'000'000);
-  auto lv = std::make_unique<LatestValue<State>>();
+template <std::size_t Slots>
+void stress_one_writer_three_readers(std::uint64_t n) {
+  auto lv = std::make_unique<LatestValue<State, Slots>>();
   std::atomic<bool> done{false};
   std::atomic<int> started{0};
   constexpr int kReaders = 3;
@@ -103,8 +103,18 @@ TEST(LatestValue, OneWriterThreeReadersNeverTorn) {
     EXPECT_EQ(mismatched[i], 0u) << "reader " << r;
     EXPECT_GT(reads[i], 0u) << "reader " << r << " never read";
   }
-  std::printf("latest-value stress: %llu writes, reads per reader %llu/%llu/%llu, failed (gave up) %llu\n",
-              static_cast<unsigned long long>(n), static_cast<unsigned long long>(reads[0]),
+  std::printf("latest-value stress (%zu slots): %llu writes, reads per reader %llu/%llu/%llu, "
+              "failed (gave up) %llu\n",
+              Slots, static_cast<unsigned long long>(n), static_cast<unsigned long long>(reads[0]),
               static_cast<unsigned long long>(reads[1]), static_cast<unsigned long long>(reads[2]),
               static_cast<unsigned long long>(lv->failed_reads()));
+}
+
+TEST(LatestValue, OneWriterThreeReadersNeverTorn) { stress_one_writer_three_readers<4>(scaled(2'000'000)); }
+
+// With only two slots the writer laps the ring during almost every preempted read, so a reader
+// often finds its slot holding a newer write than the latest_ it started from. It must not return
+// that one: the next read would follow latest_ and go backwards.
+TEST(LatestValue, TwoSlotRingLappedByTheWriterNeverGoesBackwards) {
+  stress_one_writer_three_readers<2>(scaled(2'000'000));
 }

@@ -8,7 +8,8 @@
 //     0 with `out` untouched (the caller keeps its previous value); failed_reads() counts that.
 //     A read can only fail when the writer completed about Slots writes during ONE copy of T, i.e.
 //     a reader preempted for several writer periods; in steady state it succeeds first time.
-//   - A returned value is never torn: it is one complete write().
+//   - A returned value is never torn: it is one complete write(), and successive reads by one
+//     thread never return an older version than the one before.
 //   - No allocation, no syscall (except the optional Event::signal after a write), no exception.
 //
 // Design (docs/runtime.md "Latest-value buffer"): a ring of Slots seqlock-protected slots. The
@@ -86,6 +87,10 @@ class LatestValue {
       const std::uint64_t version = s.version.load(std::memory_order_acquire);
       for (std::size_t i = 0; i < kWords; ++i) words[i] = s.words[i].load(std::memory_order_acquire);
       if (s.seq.load(std::memory_order_relaxed) != seq_before) continue;
+      // The writer lapped the ring while this reader was preempted: the slot holds a newer write
+      // than `newest`, possibly one whose latest_ store is not visible yet. Accepting it would let
+      // the next read (which follows latest_) return an older version, so take only `newest`.
+      if (version != newest) continue;
       std::memcpy(static_cast<void*>(&out), words.data(), sizeof(T));
       return version;
     }
