@@ -12,8 +12,11 @@ add_library(lfc::dronecan ALIAS lfc_dronecan)
 target_include_directories(lfc_dronecan PUBLIC ${PROJECT_SOURCE_DIR}/include)
 lfc_target_warnings(lfc_dronecan)
 
-# lfc_can: the SocketCAN driver and the DroneCAN node helper built on it.
+# lfc_can: the CAN transports (SocketCAN; the in-memory bus of lfcd's benchmark mode) and the
+# DroneCAN node helper built on them. memory_bus.hpp uses the header-only lfc/rt/spsc_queue.hpp
+# (no link dependency on lfc::rt, so the fuzz preset's common;can build still stands alone).
 add_library(lfc_can
+  memory_bus.cpp
   node.cpp
   socketcan.cpp
 )

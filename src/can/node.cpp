@@ -35,8 +35,8 @@ std::vector<Filter> dronecan_node_filters() {
 
 const char* to_string(OutputMode m) noexcept { return m == OutputMode::attitude ? "attitude" : "motors"; }
 
-DroneCanNode::DroneCanNode(Socket& socket, const DroneCanNodeConfig& config)
-    : socket_(socket), config_(config), rx_(dronecan::kKnownTypes) {
+DroneCanNode::DroneCanNode(Transport& transport, const DroneCanNodeConfig& config)
+    : transport_(transport), config_(config), rx_(dronecan::kKnownTypes) {
   check_range("node_id", config.node_id, 1, dronecan::kMaxNodeId);
   check_range("command_priority", config.command_priority, 0, dronecan::kPriorityLowest);
   check_range("node_status_priority", config.node_status_priority, 0, dronecan::kPriorityLowest);
@@ -54,7 +54,7 @@ IoStatus DroneCanNode::send_message(const Msg& m, std::uint8_t priority) noexcep
     return IoStatus::error;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const IoStatus s = socket_.send(frames[i]);
+    const IoStatus s = transport_.send(frames[i]);
     if (s == IoStatus::ok) continue;
     if (s == IoStatus::would_block) {
       ++stats_.tx_would_block;
@@ -104,12 +104,12 @@ void DroneCanNode::set_status(std::uint8_t health, std::uint8_t mode, std::uint1
 }
 
 void DroneCanNode::check_link() noexcept {
-  const LinkEvent e = socket_.check_link();
+  const LinkEvent e = transport_.check_link();
   if (e != LinkEvent::none) {
     ++stats_.link_events;
     stats_.last_link_event = e;
   }
-  link_suspect_ = socket_.link_state() != LinkState::up;
+  link_suspect_ = transport_.link_state() != LinkState::up;
 }
 
 std::size_t DroneCanNode::poll(std::int64_t now_ns, int timeout_ms, std::size_t max_frames) noexcept {
@@ -131,7 +131,7 @@ std::size_t DroneCanNode::poll(std::int64_t now_ns, int timeout_ms, std::size_t 
   const std::int64_t real_minus_mono = lfc::realtime_now_ns() - lfc::mono_now_ns();
   while (processed < max_frames) {
     Frame f;
-    const IoStatus s = socket_.receive(f, wait);
+    const IoStatus s = transport_.receive(f, wait);
     wait = 0;
     if (s == IoStatus::ok) {
       std::int64_t rx_ns = now_ns;

@@ -44,3 +44,6 @@ add_dependencies(test_vcan_dronecan lfc-can)
 # Pure parts of the driver and node helper (label unit).
 lfc_test(test_socketcan_unit SOURCES test_socketcan_unit.cpp LIBS lfc::can)
 lfc_test(test_no_allocation SOURCES test_no_allocation.cpp alloc_counter.cpp LIBS lfc::dronecan)
+
+# The in-memory bus of lfcd's benchmark mode (label unit: no kernel CAN needed).
+lfc_test(test_memory_bus SOURCES test_memory_bus.cpp alloc_counter.cpp LIBS lfc::can lfc::common)

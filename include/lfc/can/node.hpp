@@ -1,6 +1,6 @@
 #pragma once
 // lfc::can::DroneCanNode: the pieces of a DroneCAN node that lfc's CAN thread composes, over
-// one Socket:
+// one Transport (a SocketCAN Socket, or a MemoryBus endpoint in lfcd's benchmark mode):
 //   - NodeStatus broadcast at 1 Hz (uptime, health, mode) from poll();
 //   - esc.RawCommand (output mode "motors") and lfc.AttitudeSetpoint (output mode "attitude")
 //     with their own transfer-ID counters;
@@ -8,7 +8,7 @@
 //     is sent when disarmed or killed, never relying on the ESCs' own command timeout;
 //   - received frames reassembled and decoded into the node tracker (offline after 3 s), the
 //     ESC status tracker (offline after 1200 ms) and the latest ahrs.Solution;
-//   - the link monitored (Socket::check_link) a few times a second and right after a link
+//   - the link monitored (Transport::check_link) a few times a second and right after a link
 //     error, so a re-created interface is reopened.
 //
 // Threading: owned and called by one thread (the CAN thread); not thread-safe. Hand results to
@@ -28,6 +28,7 @@
 #include "lfc/can/dronecan/trackers.hpp"
 #include "lfc/can/dronecan/transfer.hpp"
 #include "lfc/can/socketcan.hpp"
+#include "lfc/can/transport.hpp"
 
 namespace lfc::can {
 
@@ -70,8 +71,8 @@ struct NodeStats {
 
 class DroneCanNode {
  public:
-  /// `socket` must outlive the node. Throws std::invalid_argument on a bad config.
-  DroneCanNode(Socket& socket, const DroneCanNodeConfig& config);
+  /// `transport` must outlive the node. Throws std::invalid_argument on a bad config.
+  DroneCanNode(Transport& transport, const DroneCanNodeConfig& config);
   DroneCanNode(const DroneCanNode&) = delete;
   DroneCanNode& operator=(const DroneCanNode&) = delete;
   DroneCanNode(DroneCanNode&&) = delete;
@@ -102,7 +103,7 @@ class DroneCanNode {
   [[nodiscard]] const dronecan::NodeTracker& nodes() const noexcept { return nodes_; }
   [[nodiscard]] const dronecan::EscStatusTracker& escs() const noexcept { return escs_; }
   /// Latest ahrs.Solution and its receive time (lfc::mono_now_ns clock: the kernel's receive
-  /// stamp when the socket has timestamps, else the poll time; 0 = none yet).
+  /// stamp when the transport stamps frames, else the poll time; 0 = none yet).
   [[nodiscard]] const dronecan::AhrsSolution& ahrs() const noexcept { return ahrs_; }
   [[nodiscard]] std::int64_t ahrs_stamp_ns() const noexcept { return ahrs_stamp_ns_; }
   [[nodiscard]] std::uint8_t ahrs_src() const noexcept { return ahrs_src_; }
@@ -110,14 +111,14 @@ class DroneCanNode {
   [[nodiscard]] const NodeStats& stats() const noexcept { return stats_; }
   [[nodiscard]] const dronecan::RxStats& rx_stats() const noexcept { return rx_.stats(); }
   [[nodiscard]] const DroneCanNodeConfig& config() const noexcept { return config_; }
-  [[nodiscard]] Socket& socket() noexcept { return socket_; }
+  [[nodiscard]] Transport& transport() noexcept { return transport_; }
 
  private:
   template <typename Msg>
   IoStatus send_message(const Msg& m, std::uint8_t priority) noexcept;
   void check_link() noexcept;
 
-  Socket& socket_;
+  Transport& transport_;
   DroneCanNodeConfig config_;
   dronecan::TransferIdCounters tids_;
   dronecan::Reassembler rx_;

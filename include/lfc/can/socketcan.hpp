@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "lfc/can/frame.hpp"
+#include "lfc/can/transport.hpp"
 
 namespace lfc::can {
 
@@ -32,34 +33,9 @@ class CanError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class IoStatus {
-  ok,
-  would_block,   ///< nothing to receive / transmit queue full (ENOBUFS, EAGAIN): frame not sent
-  timeout,       ///< receive(): nothing arrived within the timeout
-  bus_event,     ///< receive(): an error frame arrived and updated bus_state(); no data frame
-  link_down,     ///< the interface is down or gone (ENETDOWN, ENODEV, ENXIO); call check_link()
-  error,         ///< another socket error; see last_errno()
-};
-
-const char* to_string(IoStatus s) noexcept;
-
 /// CAN controller error state as reported by error frames.
 enum class BusState : std::uint8_t { error_active, error_warning, error_passive, bus_off };
 const char* to_string(BusState s) noexcept;
-
-/// Interface state as seen by check_link().
-enum class LinkState : std::uint8_t { up, down, gone };
-const char* to_string(LinkState s) noexcept;
-
-/// What check_link() observed since the previous call.
-enum class LinkEvent : std::uint8_t {
-  none,        ///< no change
-  went_down,   ///< interface exists but is administratively down
-  disappeared, ///< interface no longer exists
-  came_up,     ///< interface is up again (same index; the socket kept working)
-  reopened,    ///< interface re-created: the socket was rebound to it
-};
-const char* to_string(LinkEvent e) noexcept;
 
 /// Kernel receive filter: a frame passes when (frame_id & mask) == (id & mask); DroneCAN IDs
 /// are extended, so filters match extended frames only (standard and RTR frames are refused
@@ -83,12 +59,13 @@ struct SocketOptions {
 BusState bus_state_after_error_frame(BusState now, std::uint32_t err_class, const std::uint8_t (&data)[8],
                                      bool& restarted) noexcept;
 
-class Socket {
+/// The SocketCAN implementation of Transport (transport.hpp).
+class Socket final : public Transport {
  public:
   /// Opens a raw CAN socket on `interface` (e.g. "vcan0") with `options`. Throws CanError
   /// naming the interface when it is missing, the kernel has no SocketCAN, or options are bad.
   explicit Socket(const std::string& interface, SocketOptions options = {});
-  ~Socket();
+  ~Socket() override;
   Socket(const Socket&) = delete;
   Socket& operator=(const Socket&) = delete;
   Socket(Socket&&) = delete;
@@ -96,20 +73,20 @@ class Socket {
 
   /// Non-blocking send. ENOBUFS/EAGAIN -> would_block, interface down/gone -> link_down.
   /// RT-safe.
-  IoStatus send(const Frame& frame) noexcept;
+  IoStatus send(const Frame& frame) noexcept override;
   /// Waits up to timeout_ms (0: poll, -1: forever) for one frame. Error frames update
   /// bus_state() and return bus_event. RT-safe.
-  IoStatus receive(Frame& frame, int timeout_ms) noexcept;
+  IoStatus receive(Frame& frame, int timeout_ms) noexcept override;
   /// Checks the interface (index and IFF_UP) and reopens the socket when the interface was
   /// re-created. Call it periodically (a few Hz) and after link_down. RT-safe (ioctl/socket/
   /// bind system calls, no allocation).
-  LinkEvent check_link() noexcept;
+  LinkEvent check_link() noexcept override;
 
   [[nodiscard]] int fd() const noexcept { return fd_; }
   [[nodiscard]] int last_errno() const noexcept { return last_errno_; }
   [[nodiscard]] const std::string& interface() const noexcept { return interface_; }
   [[nodiscard]] BusState bus_state() const noexcept { return bus_state_; }
-  [[nodiscard]] LinkState link_state() const noexcept { return link_state_; }
+  [[nodiscard]] LinkState link_state() const noexcept override { return link_state_; }
   [[nodiscard]] std::uint32_t bus_restarts() const noexcept { return bus_restarts_; }
   [[nodiscard]] std::uint32_t error_frames() const noexcept { return error_frames_; }
   /// Frames the kernel dropped because this socket's receive queue was full (SO_RXQ_OVFL).
