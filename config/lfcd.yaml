@@ -99,6 +99,9 @@ reference:
 
 # DroneCAN on SocketCAN.
 can:
+  backend: socketcan          # socketcan (the default, the only way to a vehicle) | memory: an
+                              # in-process bus to a listener, for lfc-bench on a kernel without
+                              # CAN only (docs/benchmarks.md); lfcd --can-backend overrides it
   interface: vcan0            # can0 on the vehicle (systemd/network/80-lfc-can0.network: 1 Mbit/s)
   node_id: 100                # lfcd's node ID (1..127)
   fc_node_id: 10              # the flight controller (ahrs.Solution, onboard attitude loop)
@@ -114,6 +117,8 @@ telemetry:
   rate_hz: 10                 # odom, reference, setpoint; mode on change and at 1 Hz; health at 2 Hz
   stats_log_period_s: 10      # one log line per thread with its deadline statistics
   trajectory_file: ""         # "" = none; else a CSV (lfc-scenario's columns) for scripts/plot-scenario
+  stage_stamps_file: ""       # "" = off; else per-stage stamps (ns) of every mocap sample that drove
+                              # a CAN command, for lfc-bench; lfcd --stage-stamps FILE overrides it
 
 # DDS (lfc/dds/config.hpp): domain, QoS profile file, topic names, the mocap input chain.
 dds:

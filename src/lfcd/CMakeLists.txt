@@ -18,6 +18,8 @@ if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenar
     threads/reference_generator/reference_generator.cpp
     threads/position_loop/position_loop.cpp
     threads/can_interface/can_interface.cpp
+    threads/can_interface/memory_listener.cpp
+    threads/can_interface/stage_stamps.cpp
     io/command_io.cpp
     io/telemetry.cpp
   )

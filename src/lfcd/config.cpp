@@ -23,6 +23,14 @@ const char* to_string(OutputMode m) noexcept {
   return m == OutputMode::kMotors ? "motors" : "attitude";
 }
 
+const char* to_string(CanBackend b) noexcept { return b == CanBackend::kMemory ? "memory" : "socketcan"; }
+
+CanBackend parse_can_backend(const std::string& text) {
+  if (text == "socketcan") return CanBackend::kSocketCan;
+  if (text == "memory") return CanBackend::kMemory;
+  throw std::invalid_argument("CAN backend '" + text + "' is not one of: socketcan, memory");
+}
+
 flight::Config flight_config_from_section(const Section& s) {
   flight::Config c;
   c.mocap_stale_ms = s.number("mocap_stale_ms", c.mocap_stale_ms, Range{1, 10000});
@@ -89,6 +97,7 @@ flight::LevelDescent::Config descent_config_from_section(const Section& flight_s
 
 CanConfig can_config_from_section(const Section& s) {
   CanConfig c;
+  c.backend = parse_can_backend(s.choice("backend", "socketcan", {"socketcan", "memory"}));
   c.interface = s.text("interface", c.interface);
   if (c.interface.empty() || c.interface.size() > 15) {
     throw s.error("interface", "'" + c.interface + "' is not a network interface name (1-15 characters)");
@@ -130,6 +139,7 @@ TelemetryConfig telemetry_config_from_section(const Section& s) {
   c.rate_hz = s.number("rate_hz", c.rate_hz, Range{0.1, 200});
   c.stats_log_period_s = s.number("stats_log_period_s", c.stats_log_period_s, kPositive);
   c.trajectory_file = s.text("trajectory_file", "");
+  c.stage_stamps_file = s.text("stage_stamps_file", "");
   s.finish();
   return c;
 }

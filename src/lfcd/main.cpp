@@ -10,7 +10,12 @@
 //
 // Exit status: 0 after SIGINT/SIGTERM (stop commands sent), 2 for a bad config or command
 // line, 1 when start-up fails (no CAN interface, DDS error).
+//
+// Benchmark options (docs/benchmarks.md), overriding the config: --can-backend memory puts the
+// CAN interface on an in-process bus (can.backend; a kernel without CAN), --stage-stamps FILE
+// writes per-stage stamps of every sample that drove a command (telemetry.stage_stamps_file).
 
+#include "lfc/can/memory_bus.hpp"
 #include "lfc/can/node.hpp"
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/entities.hpp"
@@ -25,6 +30,8 @@
 #include "io/command_io.hpp"
 #include "io/telemetry.hpp"
 #include "threads/can_interface/can_interface.hpp"
+#include "threads/can_interface/memory_listener.hpp"
+#include "threads/can_interface/stage_stamps.hpp"
 #include "threads/mocap_input/mocap_input.hpp"
 #include "threads/position_loop/position_loop.hpp"
 #include "threads/reference_generator/reference_generator.hpp"
@@ -36,6 +43,8 @@
 #include <ctime>
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -82,17 +91,31 @@ void write_stats(const std::string& path, const std::vector<const rt::ThreadMoni
      << ",\n  \"run_s\": " << static_cast<double>(run_ns) * 1e-9 << "\n}\n";
 }
 
+constexpr const char* kUsage =
+    "usage: lfcd [--config config/lfcd.yaml] [--can-backend socketcan|memory] [--stage-stamps FILE]";
+
 int run(int argc, char** argv) {
   std::string config_path = "config/lfcd.yaml";
+  std::optional<CanBackend> backend_override;
+  std::optional<std::string> stage_stamps_override;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) {
       config_path = argv[++i];
+    } else if (a == "--can-backend" && i + 1 < argc) {
+      try {
+        backend_override = parse_can_backend(argv[++i]);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "lfcd: --can-backend: %s\n", e.what());
+        return 2;
+      }
+    } else if (a == "--stage-stamps" && i + 1 < argc) {
+      stage_stamps_override = argv[++i];
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: lfcd [--config config/lfcd.yaml]\n");
+      std::printf("%s\n", kUsage);
       return 0;
     } else {
-      std::fprintf(stderr, "lfcd: unknown argument '%s' (usage: lfcd [--config FILE])\n", a.c_str());
+      std::fprintf(stderr, "lfcd: unknown argument '%s' (%s)\n", a.c_str(), kUsage);
       return 2;
     }
   }
@@ -103,9 +126,17 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "lfcd: bad config: %s\n", e.what());
     return 2;
   }
+  if (backend_override) cfg.can.backend = *backend_override;
+  if (stage_stamps_override) cfg.telemetry.stage_stamps_file = *stage_stamps_override;
+  const bool memory_bus_mode = cfg.can.backend == CanBackend::kMemory;
   spdlog::set_pattern("%H:%M:%S.%e lfcd %^%l%$ %v");
   spdlog::info("{}: mission {} ({} s), vehicle {}, output {} on {}", config_path, cfg.mission_name,
-               cfg.mission_duration_s, cfg.vehicle.name, to_string(cfg.output_mode), cfg.can.interface);
+               cfg.mission_duration_s, cfg.vehicle.name, to_string(cfg.output_mode),
+               memory_bus_mode ? std::string("the in-memory CAN bus") : cfg.can.interface);
+  if (memory_bus_mode) {
+    spdlog::warn("can.backend memory: CAN frames go to an in-process listener, not to a vehicle "
+                 "(benchmark mode, docs/benchmarks.md)");
+  }
 
   // Signals are taken synchronously by the supervisor (this thread); every thread inherits the mask.
   sigset_t signals;
@@ -129,14 +160,36 @@ int run(int argc, char** argv) {
   AnswerQueue answers;
   TransitionQueue transitions;
 
+  // Per-stage stamps for lfc-bench (off unless a file is given).
+  std::unique_ptr<StageQueue> stage_queue;
+  std::unique_ptr<ReceiptQueue> receipt_queue;
+  std::unique_ptr<StageStampWriter> stage_writer;
+  if (!cfg.telemetry.stage_stamps_file.empty()) {
+    stage_writer = std::make_unique<StageStampWriter>(cfg.telemetry.stage_stamps_file);
+    stage_queue = std::make_unique<StageQueue>();
+    if (memory_bus_mode) receipt_queue = std::make_unique<ReceiptQueue>();
+    spdlog::info("stage stamps to {}", cfg.telemetry.stage_stamps_file);
+  }
+
   // I/O adapters.
-  can::SocketOptions socket_options;
-  socket_options.timestamps = false;
-  can::Socket socket(cfg.can.interface, socket_options);
+  std::unique_ptr<can::Socket> socket;
+  std::unique_ptr<can::MemoryBus> memory_bus;
+  std::unique_ptr<MemoryBusListener> memory_listener;
+  can::Transport* transport = nullptr;
+  if (memory_bus_mode) {
+    memory_bus = std::make_unique<can::MemoryBus>();
+    memory_listener = std::make_unique<MemoryBusListener>(memory_bus->b(), receipt_queue.get());
+    transport = &memory_bus->a();
+  } else {
+    can::SocketOptions socket_options;
+    socket_options.timestamps = false;
+    socket = std::make_unique<can::Socket>(cfg.can.interface, socket_options);
+    transport = socket.get();
+  }
   can::DroneCanNodeConfig node_cfg;
   node_cfg.node_id = cfg.can.node_id;
   node_cfg.command_priority = cfg.can.command_priority;
-  can::DroneCanNode node(socket, node_cfg);
+  can::DroneCanNode node(*transport, node_cfg);
   dds::load_qos_profiles(cfg.dds.qos_file);
   dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file);
   dds::MocapReader mocap_reader(participant, cfg.dds.topics.mocap_pose, cfg.dds.mocap);
@@ -144,7 +197,7 @@ int run(int argc, char** argv) {
   // The four stages and their threads.
   ReferenceGenerator generator(cfg, {mocap, bus, supervisor, obstacles, commands, answers, transitions, reference, metrics});
   PositionLoop position(cfg, reference, command);
-  CanInterface can_if(cfg, node, command, output_override, bus);
+  CanInterface can_if(cfg, node, command, output_override, bus, stage_queue.get());
   CommandIo command_io(participant, cfg, commands, answers, obstacles, output_override, wake_can);
   rt::RtThread can_thread(cfg.can_thread, [&can_if](rt::CycleContext& c) { can_if.cycle(c); },
                           cfg.output_mode == OutputMode::kAttitude ? &wake_can : nullptr);
@@ -159,6 +212,7 @@ int run(int argc, char** argv) {
   Telemetry telemetry(participant, cfg, {mocap, reference, command, bus, transitions, obstacles, mocap_reader, monitors});
 
   // Downstream first, so every stage finds its consumer running.
+  if (memory_listener) memory_listener->start();
   can_thread.start();
   position_thread.start();
   reference_thread.start();
@@ -198,6 +252,7 @@ int run(int argc, char** argv) {
       s.deadline_misses += m->snapshot().missed_deadlines;
     }
     supervisor.write(s);
+    if (stage_writer) (void)stage_writer->drain(*stage_queue, receipt_queue.get());
     // After a settling second every RT loop must run without touching the heap.
     if (!guard_armed && now - start_ns > 1'000'000'000) {
       rt::alloc_guard::arm();
@@ -226,6 +281,11 @@ int run(int argc, char** argv) {
   position_thread.stop();
   can_thread.stop();
   for (int i = 0; i < 3; ++i) can_if.send_stop();  // the CAN thread is joined: this thread owns the node now
+  if (memory_listener) memory_listener->stop();
+  if (stage_writer) {
+    stage_writer->finish(*stage_queue, receipt_queue.get());
+    spdlog::info("stage stamps: {} records, {} dropped (queue full)", stage_queue->pushed(), stage_queue->dropped());
+  }
   telemetry.flush();
   telemetry.stop();
   command_io.stop();

@@ -22,7 +22,18 @@ enum class OutputMode : std::uint8_t {
 };
 const char* to_string(OutputMode m) noexcept;
 
+/// What carries lfcd's CAN traffic (can.backend).
+enum class CanBackend : std::uint8_t {
+  kSocketCan,  ///< a raw SocketCAN socket on can.interface: the shipped path, the default
+  kMemory,     ///< lfc::can::MemoryBus to an in-process listener: benchmark mode on a kernel
+               ///< without CAN only (docs/benchmarks.md); no vehicle is reachable
+};
+const char* to_string(CanBackend b) noexcept;
+/// "socketcan" / "memory"; throws std::invalid_argument naming the allowed values.
+CanBackend parse_can_backend(const std::string& text);
+
 struct CanConfig {
+  CanBackend backend = CanBackend::kSocketCan;
   std::string interface = "vcan0";
   std::uint8_t node_id = 100;          ///< lfcd's own DroneCAN node ID (1..127)
   std::uint8_t fc_node_id = 10;        ///< flight controller: ahrs.Solution, attitude loop
@@ -41,6 +52,9 @@ struct TelemetryConfig {
   /// "" = none; else a CSV in lfc-scenario's trajectory.csv format (scripts/plot-scenario
   /// draws it), one row per telemetry tick while the vehicle is armed.
   std::string trajectory_file;
+  /// "" = off; else a text file of per-stage stamps for every mocap sample that drove a CAN
+  /// command (lfc-bench's stage B reads it; format in threads/can_interface/stage_stamps.hpp).
+  std::string stage_stamps_file;
 };
 
 /// Parsers of the daemon's own sections (each calls finish() on its section).

@@ -10,6 +10,7 @@
 //   BusHealth        can_interface       -> reference_generator, telemetry
 //   OutputOverride   command / supervisor -> can_interface (kill and shutdown bypass the chain)
 //   SupervisorState  supervisor          -> reference_generator (deadline-miss count)
+//   StageStamps      can_interface       -> supervisor (stage_stamps_file; SpscQueue)
 //
 // Frames: W ENU, B FLU. Stamps: CLOCK_MONOTONIC ns. "Unset" is the default-constructed value;
 // each struct says what its zero means.
@@ -39,6 +40,7 @@ struct MocapState {
   Quat4 q_WB{1.0, 0.0, 0.0, 0.0};
   bool vel_valid = false;
   std::int64_t receive_ns = 0;   ///< taken from DDS
+  std::int64_t sent_realtime_ns = 0;  ///< the sample's header stamp as sent (sender's CLOCK_REALTIME)
   std::int64_t valid_at_ns = 0;  ///< instant pos_W_m refers to (latency-compensated)
   std::uint64_t seq = 0;
   double rate_hz = 0.0;          ///< measured arrival rate
@@ -67,8 +69,10 @@ struct ReferenceState {
   Quat4 mocap_q_WB{1.0, 0.0, 0.0, 0.0};
   std::int64_t mocap_receive_ns = 0;
   std::int64_t mocap_valid_at_ns = 0;
+  std::int64_t mocap_sent_realtime_ns = 0;  ///< header stamp of that sample (sender's CLOCK_REALTIME)
   bool mocap_fresh = false;
-  std::int64_t stamp_ns = 0;
+  std::int64_t stamp_ns = 0;      ///< start of the cycle that built this reference
+  std::int64_t generated_ns = 0;  ///< the reference was complete, just before its hand-over
 };
 
 /// What the CAN interface sends. armed false: explicit stop.
@@ -83,8 +87,11 @@ struct AttitudeCommand {
   Arr3 force_W_N{};
   bool saturated = false;
   std::int64_t mocap_receive_ns = 0;  ///< of the sample at the head of the chain
+  std::int64_t mocap_sent_realtime_ns = 0;  ///< its header stamp (sender's CLOCK_REALTIME)
+  std::int64_t reference_generated_ns = 0;  ///< ReferenceState::generated_ns it was built on
   std::uint64_t seq = 0;
-  std::int64_t stamp_ns = 0;
+  std::int64_t stamp_ns = 0;          ///< start of the position-loop cycle
+  std::int64_t position_done_ns = 0;  ///< the command was complete, just before its hand-over
 };
 
 inline constexpr std::size_t kMaxEscs = 8;
@@ -127,6 +134,17 @@ struct OutputOverride {
 struct SupervisorState {
   std::uint64_t deadline_misses = 0;  ///< over the four RT threads, cumulative
   std::uint32_t faults = 0;           ///< OR of the four monitors' Fault masks
+};
+
+/// Where one mocap sample's way through the chain stood, for the latency benchmark: pushed by
+/// the CAN interface for the first command built on each new sample once its transfer was
+/// written. CLOCK_MONOTONIC ns except sent_realtime_ns.
+struct StageStamps {
+  std::int64_t sent_realtime_ns = 0;  ///< the sample's header stamp (the publisher's send stamp)
+  std::int64_t dds_receive_ns = 0;    ///< taken from DDS (mocap_input)
+  std::int64_t reference_ns = 0;      ///< reference generated (reference_generator)
+  std::int64_t position_ns = 0;       ///< position loop done (position_loop)
+  std::int64_t can_write_ns = 0;      ///< the command transfer's last frame written (can_interface)
 };
 
 /// One state-machine answer for the command thread to acknowledge.

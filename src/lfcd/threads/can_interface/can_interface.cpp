@@ -10,12 +10,13 @@ namespace lfc::lfcd {
 
 CanInterface::CanInterface(const DaemonConfig& config, can::DroneCanNode& node,
                            rt::LatestValue<AttitudeCommand>& commands, rt::LatestValue<OutputOverride>& override_in,
-                           rt::LatestValue<BusHealth>& health_out)
+                           rt::LatestValue<BusHealth>& health_out, StageQueue* stages)
     : cfg_(config),
       node_(node),
       commands_(commands),
       override_(override_in),
       health_(health_out),
+      stages_(stages),
       attitude_(config.gains.attitude, config.vehicle),
       mixer_(config.vehicle) {}
 
@@ -68,12 +69,19 @@ void CanInterface::cycle(rt::CycleContext& ctx) noexcept {
   } else {
     sent = send_motors(c, dt_s);
   }
+  const std::int64_t written_ns = mono_now_ns();  // the transfer's last write() returned
   if (sent) sent_.fetch_add(1, std::memory_order_relaxed);
   // Only the first command built on a new mocap sample measures the chain (commands from the
   // generator's timeout cycles reuse an old sample and would count its age).
   if (have && c.seq != last_seq_) {
     last_seq_ = c.seq;
-    if (sent && c.mocap_receive_ns > last_mocap_ns_) latency_.record(mono_now_ns() - c.mocap_receive_ns);
+    if (sent && c.mocap_receive_ns > last_mocap_ns_) {
+      latency_.record(written_ns - c.mocap_receive_ns);
+      if (stages_ != nullptr) {
+        (void)stages_->try_push(StageStamps{c.mocap_sent_realtime_ns, c.mocap_receive_ns, c.reference_generated_ns,
+                                            c.position_done_ns, written_ns});
+      }
+    }
     if (c.mocap_receive_ns > last_mocap_ns_) last_mocap_ns_ = c.mocap_receive_ns;
   }
   update_health(now);
@@ -126,7 +134,7 @@ void CanInterface::update_health(std::int64_t now_ns) noexcept {
   h.escs_healthy = healthy && !errors_growing_;
   h.rx_malformed = node_.rx_stats().malformed();
   h.tx_failures = node_.stats().tx_would_block + node_.stats().tx_link_down + node_.stats().tx_errors;
-  h.link_up = node_.socket().link_state() == can::LinkState::up;
+  h.link_up = node_.transport().link_state() == can::LinkState::up;
   h.stamp_ns = now_ns;
   health_.write(h);
 }

@@ -1,5 +1,6 @@
 #pragma once
-// lfcd's fourth RT thread: the DroneCAN interface (lfc::can::DroneCanNode on SocketCAN).
+// lfcd's fourth RT thread: the DroneCAN interface (lfc::can::DroneCanNode on SocketCAN, or on
+// the in-memory bus in benchmark mode: can.backend).
 //
 // output_mode attitude: event mode, woken by each AttitudeCommand (and by a kill); its timeout
 //   keeps lfc.AttitudeSetpoint flowing when nothing new arrives. Sends the setpoint, or the
@@ -9,7 +10,8 @@
 //   esc.RawCommand; the explicit stop is a RawCommand of zeros.
 // Every cycle it also processes received frames (NodeStatus, esc.Status, ahrs.Solution) and
 // publishes BusHealth, and records the mocap-to-CAN latency (DDS receive of the sample at the
-// head of the chain to the CAN write of the command it produced) in a histogram.
+// head of the chain to the CAN write of the command it produced) in a histogram; with a stage
+// queue (stage_stamps_file), it also pushes that sample's StageStamps (stage_stamps.hpp).
 //
 // Threading: cycle() on the RT thread only; latency() from any thread. After the thread is
 // joined, send_stop() may be called from the composition root for the final stop frames.
@@ -23,13 +25,15 @@
 #include "lfc/rt/histogram.hpp"
 #include "lfc/rt/latest_value.hpp"
 #include "lfc/rt/thread.hpp"
+#include "stage_stamps.hpp"
 
 namespace lfc::lfcd {
 
 class CanInterface {
  public:
   CanInterface(const DaemonConfig& config, can::DroneCanNode& node, rt::LatestValue<AttitudeCommand>& commands,
-               rt::LatestValue<OutputOverride>& override_in, rt::LatestValue<BusHealth>& health_out);
+               rt::LatestValue<OutputOverride>& override_in, rt::LatestValue<BusHealth>& health_out,
+               StageQueue* stages = nullptr);
   void cycle(rt::CycleContext& ctx) noexcept;
   /// The explicit stop for every motor. RT-safe.
   void send_stop() noexcept;
@@ -47,6 +51,7 @@ class CanInterface {
   rt::LatestValue<AttitudeCommand>& commands_;
   rt::LatestValue<OutputOverride>& override_;
   rt::LatestValue<BusHealth>& health_;
+  StageQueue* stages_;  // null: stage stamps off
   control::AttitudeController attitude_;
   model::Mixer mixer_;
   model::MixerOutput mix_{};

@@ -55,6 +55,7 @@ void MocapInputThread::loop() noexcept {
       m.q_WB = arrq(s.q_WB);
       m.vel_valid = s.vel_valid;
       m.receive_ns = s.receive_stamp_ns;
+      m.sent_realtime_ns = s.capture_realtime_ns;
       m.valid_at_ns = s.valid_at_ns;
       m.seq = s.seq;
       m.rate_hz = reader_.processor().rate().stats(woke).rate_hz;

@@ -89,8 +89,11 @@ void PositionLoop::cycle(rt::CycleContext& ctx) noexcept {
   c.thrust_fraction = std::clamp(c.thrust_N / max_thrust_N_, 0.0, 1.0);
   euler_zyx(eigq(c.q_WB_des), c.roll_rad, c.pitch_rad, c.yaw_rad);
   c.mocap_receive_ns = r.mocap_receive_ns;
+  c.mocap_sent_realtime_ns = r.mocap_sent_realtime_ns;
+  c.reference_generated_ns = r.generated_ns;
   c.seq = cmd_.seq + 1;
   c.stamp_ns = now;
+  c.position_done_ns = mono_now_ns();
   cmd_ = c;
   out_.write(cmd_);  // wakes the CAN interface
   ctx.input_stamp_ns = r.mocap_receive_ns > 0 ? r.mocap_receive_ns : rt::kNoInput;

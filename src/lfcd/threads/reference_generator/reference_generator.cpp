@@ -84,6 +84,7 @@ void ReferenceGenerator::cycle(rt::CycleContext& ctx) noexcept {
   last_cycle_ns_ = now;
   build_reference(o, m, now, dt_s);
   ref_.mocap_fresh = in.mocap_received && static_cast<double>(in.mocap_age_ns) <= cfg_.flight.mocap_stale_ms * 1e6;
+  ref_.generated_ns = mono_now_ns();
   buf_.out.write(ref_);  // wakes the position loop
   if (have_mocap) ctx.input_stamp_ns = m.receive_ns;
 }
@@ -202,6 +203,7 @@ void ReferenceGenerator::build_reference(const flight::Output& o, const MocapSta
   ref_.mocap_q_WB = m.q_WB;
   ref_.mocap_receive_ns = m.receive_ns;
   ref_.mocap_valid_at_ns = m.valid_at_ns;
+  ref_.mocap_sent_realtime_ns = m.sent_realtime_ns;
   ref_.stamp_ns = now_ns;
 }
 
