@@ -6,6 +6,7 @@ add_library(lfc_bench_core STATIC
   process.cpp
   cyclictest.cpp
   report.cpp
+  stages.cpp
 )
 add_library(lfc::bench_core ALIAS lfc_bench_core)
 target_include_directories(lfc_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,8 +1,14 @@
 #include "e2e.hpp"
 
+#include "lfc/can/dronecan/messages.hpp"
 #include "lfc/common/clock.hpp"
 
+#include <linux/can.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <thread>
@@ -11,6 +17,9 @@
 #include <stdexcept>
 
 namespace lfc::bench {
+
+static_assert(kAttitudeSetpointDtid == dronecan::AttitudeSetpoint::kDtid, "stages.hpp: lfc.AttitudeSetpoint DTID");
+static_assert(kRawCommandDtid == dronecan::RawCommand::kDtid, "stages.hpp: esc.RawCommand DTID");
 
 namespace {
 can::SocketOptions receive_options() {
@@ -43,6 +52,7 @@ void CanStamper::loop() noexcept {
     if (socket_.receive(f, 50) != can::IoStatus::ok) continue;
     frames_.fetch_add(1, std::memory_order_relaxed);
     if (!recording_.load(std::memory_order_acquire) || stamps_.size() == stamps_.capacity()) continue;
+    if (!f.extended || f.len == 0 || !is_command_transfer_end(f.id, f.data[f.len - 1])) continue;
     stamps_.push_back(f.stamp_ns != 0 ? f.stamp_ns : lfc::realtime_now_ns());
   }
 }
@@ -65,27 +75,28 @@ std::vector<std::int64_t> read_send_stamps(const std::string& path) {
   return out;
 }
 
-std::uint64_t match_e2e(const std::vector<std::int64_t>& sends, const std::vector<std::int64_t>& receives,
-                        UsHistogram& into) {
-  std::uint64_t unmatched = 0;
-  auto rx = receives.begin();
-  for (std::size_t i = 0; i < sends.size(); ++i) {
-    rx = std::lower_bound(rx, receives.end(), sends[i]);
-    const bool before_next = rx != receives.end() && (i + 1 == sends.size() || *rx < sends[i + 1]);
-    if (before_next) {
-      into.add_ns(*rx - sends[i]);
-    } else {
-      ++unmatched;
-    }
+bool kernel_has_can() noexcept {
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
+  if (fd >= 0) {
+    ::close(fd);
+    return true;
   }
-  return unmatched;
+  return errno != EAFNOSUPPORT;
 }
 
-DaemonStage::DaemonStage(const DaemonStageConfig& cfg) : cfg_(cfg), stamper_(cfg.can_interface, std::size_t{1} << 20) {
-  stamper_.start();
+const char* to_string(CanBackend b) noexcept { return b == CanBackend::memory ? "memory" : "socketcan"; }
+
+DaemonStage::DaemonStage(const DaemonStageConfig& cfg) : cfg_(cfg) {
+  if (cfg_.backend == CanBackend::socketcan) {
+    stamper_ = std::make_unique<CanStamper>(cfg_.can_interface, std::size_t{1} << 20);
+    stamper_->start();
+  }
   ChildOptions daemon_opts;
   daemon_opts.stdout_file = cfg_.tmpdir + "/lfcd.log";
-  lfcd_ = std::make_unique<Child>(std::vector<std::string>{cfg_.lfcd, "--config", cfg_.lfcd_config}, daemon_opts);
+  lfcd_ = std::make_unique<Child>(std::vector<std::string>{cfg_.lfcd, "--config", cfg_.lfcd_config, "--can-backend",
+                                                           to_string(cfg_.backend), "--stage-stamps",
+                                                           cfg_.tmpdir + "/lfcd_stages.txt"},
+                                  daemon_opts);
   ChildOptions pub_opts;
   pub_opts.stdin_pipe = true;
   pub_opts.stdout_file = cfg_.tmpdir + "/mocap_publisher.out";
@@ -103,18 +114,20 @@ DaemonStage::DaemonStage(const DaemonStageConfig& cfg) : cfg_(cfg), stamper_(cfg
 }
 
 DaemonStage::~DaemonStage() {
-  stamper_.stop();
+  if (stamper_) stamper_->stop();
 }
 
 void DaemonStage::run_slice(std::int64_t slice_ms) {
   const auto cpu0 = process_cpu_s(lfcd_->pid());
   const auto t0 = std::chrono::steady_clock::now();
-  stamper_.set_recording(true);
+  const std::int64_t window_start = lfc::realtime_now_ns();
+  if (stamper_) stamper_->set_recording(true);
   publisher_->send("r");
   std::this_thread::sleep_for(std::chrono::milliseconds(slice_ms));
   publisher_->send("p");
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
-  stamper_.set_recording(false);
+  if (stamper_) stamper_->set_recording(false);
+  windows_.emplace_back(window_start, lfc::realtime_now_ns());
   const auto cpu1 = process_cpu_s(lfcd_->pid());
   if (!cpu0 || !cpu1) throw std::runtime_error("lfcd ended during the run:\n" + log_tail());
   cpu_s_ += *cpu1 - *cpu0;
@@ -139,7 +152,7 @@ void DaemonStage::finish(Results& r) {
   publisher_->send("q");
   if (!publisher_->wait_for(5000)) (void)publisher_->stop(SIGTERM, 2000);
   const int st = lfcd_->stop(SIGTERM, 10000);
-  stamper_.stop();
+  if (stamper_) stamper_->stop();
   r.daemon_ran = true;
   if (wall_s_ > 0.0) r.daemon_cpu_percent = 100.0 * cpu_s_ / wall_s_;
   // lfcd's periodic statistics line ends with "alloc violations N" (every stats_log_period_s).
@@ -150,14 +163,47 @@ void DaemonStage::finish(Results& r) {
     const auto at = line.rfind(tag);
     if (at != std::string::npos) r.daemon_alloc_violations = std::stoull(line.substr(at + tag.size()));
   }
-  UsHistogram e2e(200'000);
+  constexpr std::int64_t kLimitUs = 200'000;
+  UsHistogram e2e(kLimitUs);
   const auto sends = read_send_stamps(cfg_.tmpdir + "/mocap_publisher.out");
-  const std::uint64_t unmatched = match_e2e(sends, stamper_.stamps(), e2e);
+  const StageFile stages = read_stage_file(cfg_.tmpdir + "/lfcd_stages.txt");
+  // The CAN receive stamps: the benchmark's socket, or the memory bus's far end inside lfcd
+  // (kept to the recording windows, as the socket's are).
+  std::vector<std::int64_t> receives;
+  std::uint64_t frames = 0;
+  if (stamper_) {
+    receives = stamper_->stamps();
+    frames = stamper_->frames();
+  } else {
+    frames = stages.receipts.size() + stages.other_receipts;
+    for (const std::int64_t t : stages.receipts) {
+      for (const auto& [from, to] : windows_) {
+        if (t >= from && t <= to) {
+          receives.push_back(t);
+          break;
+        }
+      }
+    }
+  }
+  std::sort(receives.begin(), receives.end());
+  const std::uint64_t unmatched = match_e2e(sends, receives, e2e);
   r.e2e = e2e.summary();
-  r.can_backend = "SocketCAN " + cfg_.can_interface + " (kernel " + r.kernel + ")";
-  r.daemon_note = "lfcd " + describe_status(st) + " after SIGTERM; " + std::to_string(sends.size()) + " mocap samples, " +
-                  std::to_string(stamper_.frames()) + " CAN frames, " + std::to_string(unmatched) +
-                  " samples without a frame before the next; alloc violations from lfcd's stats log line" +
+  std::uint64_t no_receive = 0;
+  r.e2e_stages = stage_breakdown(stages.records, receives, kLimitUs, no_receive);
+  r.can_backend = to_string(cfg_.backend);
+  r.can_backend_note =
+      cfg_.backend == CanBackend::socketcan
+          ? "SocketCAN " + cfg_.can_interface + " (kernel " + r.kernel + "), CAN receive = kernel stamp at a raw socket"
+          : std::string("in-memory bus inside lfcd (lfc::can::MemoryBus; kernel ") + r.kernel +
+                " has no CAN or --can-backend memory): DDS and thread stages on the host scheduler, CAN receive = "
+                "the bus's far end taking the frame, no wire time; not the judged CAN path (vcan is)";
+  r.daemon_note = "lfcd " + describe_status(st) + " after SIGTERM, disarmed (one stop transfer per sample); " +
+                  std::to_string(sends.size()) + " mocap samples, " + std::to_string(frames) + " CAN frames, " +
+                  std::to_string(unmatched) + " samples without a command before the next; " +
+                  std::to_string(stages.records.size()) + " stage records (" + std::to_string(stages.dropped_records) +
+                  " dropped, " + std::to_string(no_receive) + " without a CAN receive" +
+                  (stages.complete ? "" : ", file incomplete") +
+                  "); alloc violations from lfcd's stats log line" +
                   (r.daemon_alloc_violations ? "" : " (none logged: run >= stats_log_period_s)");
 }
 

@@ -1,19 +1,25 @@
 #pragma once
 // Stage B, the daemon end to end: a second publisher process writes PoseStamped on lfcd's mocap
-// topic (send stamps logged, CLOCK_REALTIME); lfcd runs its four RT threads; a raw CAN socket on
-// lfcd's interface stamps every frame with the kernel's receive time (CLOCK_REALTIME). lfcd,
-// disarmed, answers every mocap sample with one stop transfer (its CAN thread is woken by the
-// position loop, attitude mode), so the first frame received after send i and before send i+1
-// is sample i's command: e2e_i = rx - send_i. A sample without such a frame counts as unmatched.
-// Limits: a response slower than the mocap period is attributed to the next sample (the tail is
-// underestimated; `unmatched` says how often); per-stage stamps inside lfcd are not published by
-// the daemon, so only the end-to-end figure comes from here.
+// topic (send stamps logged, CLOCK_REALTIME); lfcd runs its four RT threads and writes per-stage
+// stamps (lfcd --stage-stamps); the CAN side is one of two backends:
+//   socketcan  lfcd on its can.interface; a raw CAN socket here stamps every frame with the
+//              kernel's receive time (CLOCK_REALTIME);
+//   memory     (a kernel without CAN, or --can-backend memory) lfcd --can-backend memory: its
+//              CAN interface on lfc::can::MemoryBus, whose far end inside lfcd stamps every frame
+//              it takes (CLOCK_REALTIME) into the stage file.
+// lfcd, disarmed, answers every mocap sample with one stop transfer (its CAN thread is woken by
+// the position loop, attitude mode), so the first command transfer completed after send i and
+// before send i+1 is sample i's command: e2e_i = rx - send_i (stages.hpp; a sample without one
+// counts as unmatched). The per-stage breakdown comes from lfcd's records (stages.hpp).
+// Limits: a response slower than the mocap period is attributed to the next sample in the e2e
+// pairing (the tail is underestimated; `unmatched` says how often; the stage records are exact).
 //
 // Threading: CanStamper owns one receiving thread; stamps are read after stop().
 
 #include "histogram.hpp"
 #include "process.hpp"
 #include "report.hpp"
+#include "stages.hpp"
 
 #include "lfc/can/socketcan.hpp"
 
@@ -22,6 +28,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace lfc::bench {
@@ -40,7 +47,8 @@ class CanStamper {
   void start();
   void stop() noexcept;
   void set_recording(bool on) noexcept { recording_.store(on, std::memory_order_release); }
-  /// Kernel receive stamps (CLOCK_REALTIME ns) of the frames taken while recording; after stop().
+  /// Kernel receive stamps (CLOCK_REALTIME ns) of the command-transfer ends taken while
+  /// recording (stages.hpp: is_command_transfer_end), sorted; after stop().
   [[nodiscard]] const std::vector<std::int64_t>& stamps() const noexcept { return stamps_; }
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_.load(); }
 
@@ -58,17 +66,19 @@ class CanStamper {
 /// naming the file and line when it is missing or malformed.
 std::vector<std::int64_t> read_send_stamps(const std::string& path);
 
-/// Pairs each send with the first receive in [send_i, send_{i+1}) (both sorted ascending) and
-/// adds rx - send to `into`. Returns the number of sends without a receive.
-std::uint64_t match_e2e(const std::vector<std::int64_t>& sends, const std::vector<std::int64_t>& receives,
-                        UsHistogram& into);
+/// Whether this kernel has SocketCAN: false only when socket(PF_CAN) fails with EAFNOSUPPORT.
+bool kernel_has_can() noexcept;
+
+enum class CanBackend { socketcan, memory };
+const char* to_string(CanBackend b) noexcept;
 
 struct DaemonStageConfig {
   std::string lfcd;           // the lfcd binary
   std::string lfcd_config;    // its --config
   std::string self_exe;       // this binary (for `lfc-bench publish`)
   std::string tmpdir;         // logs and stamp files
-  std::string can_interface;  // lfcd's can.interface
+  CanBackend backend = CanBackend::socketcan;
+  std::string can_interface;  // lfcd's can.interface (socketcan)
   std::string qos_file;
   std::string mocap_topic;    // lfcd's dds.mocap.topic
   int domain = 0;             // lfcd's dds.domain_id
@@ -77,7 +87,8 @@ struct DaemonStageConfig {
 /// lfcd, its mocap publisher and the CAN receiver for the run. Not RT-safe; orchestrator only.
 class DaemonStage {
  public:
-  /// Opens the CAN socket, starts lfcd and the publisher (paused) and waits for lfcd to come up
+  /// Opens the CAN socket (socketcan), starts lfcd with --can-backend and --stage-stamps and the
+  /// publisher (paused) and waits for lfcd to come up
   /// (throws std::runtime_error with the tail of lfcd's log when it does not).
   explicit DaemonStage(const DaemonStageConfig& cfg);
   DaemonStage(const DaemonStage&) = delete;
@@ -88,13 +99,14 @@ class DaemonStage {
 
   /// One stage-B slice: publishes for slice_ms, records CAN stamps and lfcd's CPU time.
   void run_slice(std::int64_t slice_ms);
-  /// Stops lfcd and the publisher; fills r.e2e, r.daemon_* and r.can_backend.
+  /// Stops lfcd and the publisher; fills r.e2e, r.e2e_stages, r.daemon_* and r.can_backend*.
   void finish(Results& r);
 
  private:
   [[nodiscard]] std::string log_tail() const;
   DaemonStageConfig cfg_;
-  CanStamper stamper_;
+  std::unique_ptr<CanStamper> stamper_;  // socketcan only
+  std::vector<std::pair<std::int64_t, std::int64_t>> windows_;  // recording windows, CLOCK_REALTIME
   std::unique_ptr<Child> lfcd_;
   std::unique_ptr<Child> publisher_;
   double cpu_s_ = 0.0;

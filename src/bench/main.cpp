@@ -1,5 +1,5 @@
 // lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE] [--domain D]
-//           [--can-period-us U] [--daemon PATH [--daemon-config FILE]]
+//           [--can-period-us U] [--daemon PATH [--daemon-config FILE] [--can-backend B]]
 // The latency benchmark's composition root (docs/benchmarks.md): measures, interleaved in slices
 // of one run so every stage sees the same machine,
 //   A  the bare DDS hop: a publisher process (`lfc-bench publish`, this binary) -> a WaitSet
@@ -7,8 +7,9 @@
 //   C  the wake-up latency of lfc::rt::RtThread periodic loops at each lfcd thread's SCHED_FIFO
 //      priority, next to cyclictest at the same priority and interval;
 //   B  (with --daemon PATH) lfcd end to end: a second publisher process on lfcd's mocap topic,
-//      lfcd's four RT threads, the CAN frame seen by a raw socket on lfcd's interface; plus
-//      lfcd's CPU time, resident memory and RT-loop allocation count (e2e.hpp);
+//      lfcd's four RT threads, the CAN frame seen by a raw socket on lfcd's interface (or, on a
+//      kernel without CAN, by the far end of lfcd's in-memory bus), with lfcd's per-stage
+//      stamps; plus lfcd's CPU time, resident memory and RT-loop allocation count (e2e.hpp);
 // and reports p50/p99/p99.9/max, the ratios and the goals (information only: the exit
 // status is 0 whatever the figures, 2 for a bad command line or config, 1 when a stage cannot
 // run at all).
@@ -54,7 +55,8 @@ struct UsageError : std::runtime_error {
 
 const char* const kUsage =
     "usage: lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE]\n"
-    "                 [--domain D] [--can-period-us U] [--daemon PATH [--daemon-config FILE]]\n"
+    "                 [--domain D] [--can-period-us U]\n"
+    "                 [--daemon PATH [--daemon-config FILE] [--can-backend auto|socketcan|memory]]\n"
     "  --duration-s N     total run, split into rounds of slices (DDS hop, [lfcd,] lfc\n"
     "                     loops, cyclictest); default 30, at least 3\n"
     "  --slice-ms M       slice length, 200..10000, default 1000\n"
@@ -64,9 +66,11 @@ const char* const kUsage =
     "                     (default: the source tree's config/lfcd.yaml)\n"
     "  --domain D         DDS domain instead of the config's (0..232)\n"
     "  --can-period-us U  interval of the CAN loop probe (default 2500: 400 Hz motors output)\n"
-    "  --daemon PATH      also run stage B through this lfcd binary (needs SocketCAN: natively on\n"
-    "                     vcan, else under scripts/vcan-run); rounds get a fourth slice\n"
-    "  --daemon-config F  lfcd's configuration (default: --config)\n";
+    "  --daemon PATH      also run stage B through this lfcd binary; rounds get a fourth slice\n"
+    "  --daemon-config F  lfcd's configuration (default: --config)\n"
+    "  --can-backend B    stage B's CAN: socketcan (lfcd's can.interface, e.g. vcan0), memory\n"
+    "                     (lfcd's in-memory bus: DDS and thread stages on this host's scheduler,\n"
+    "                     no real CAN), auto (default: memory when the kernel has no SocketCAN)\n";
 
 struct Options {
   double duration_s = 30.0;
@@ -78,6 +82,8 @@ struct Options {
   std::int64_t can_period_us = 2500;
   std::string daemon;
   std::string daemon_config;
+  std::string can_backend = "auto";
+  bool can_backend_given = false;
 };
 
 double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
@@ -117,6 +123,12 @@ Options parse_options(int argc, char** argv) {
       o.daemon = value();
     } else if (a == "--daemon-config") {
       o.daemon_config = value();
+    } else if (a == "--can-backend") {
+      o.can_backend = value();
+      if (o.can_backend != "auto" && o.can_backend != "socketcan" && o.can_backend != "memory") {
+        throw UsageError("--can-backend: '" + o.can_backend + "' is not one of auto, socketcan, memory");
+      }
+      o.can_backend_given = true;
     } else if (a == "--can-period-us") {
       o.can_period_us = static_cast<std::int64_t>(parse_number(a, value(), 100, 100000));
     } else {
@@ -124,6 +136,7 @@ Options parse_options(int argc, char** argv) {
     }
   }
   if (!o.daemon_config.empty() && o.daemon.empty()) throw UsageError("--daemon-config needs --daemon");
+  if (o.can_backend_given && o.daemon.empty()) throw UsageError("--can-backend needs --daemon");
   if (o.daemon_config.empty()) o.daemon_config = o.config_file;
   return o;
 }
@@ -195,9 +208,8 @@ int run(const Options& opt) {
   res.rounds = std::max(1, static_cast<int>(std::lround(opt.duration_s * 1000.0 /
                                                         static_cast<double>(res.slices_per_round * opt.slice_ms))));
   res.duration_s = static_cast<double>(res.rounds * res.slices_per_round * opt.slice_ms) / 1000.0;
-  res.can_backend =
-      "none: stage B not requested (--daemon PATH); lfcd has no in-memory CAN backend, so on a kernel "
-      "without CAN stage B runs only inside scripts/vcan-run";
+  res.can_backend = "none";
+  res.can_backend_note = "stage B not requested (--daemon PATH)";
   res.daemon_note = "stage B (lfcd end to end) not run: give --daemon PATH";
 
   // Probes for stage C: every lfcd thread at its priority; the CAN loop at the output rate.
@@ -246,13 +258,21 @@ int run(const Options& opt) {
   std::unique_ptr<DaemonStage> daemon;
   if (!opt.daemon.empty()) {
     const DaemonSetup lfcd = load_daemon_setup(opt.daemon_config);
+    const CanBackend backend = opt.can_backend == "memory"      ? CanBackend::memory
+                               : opt.can_backend == "socketcan" ? CanBackend::socketcan
+                               : kernel_has_can()               ? CanBackend::socketcan
+                                                                : CanBackend::memory;
+    std::fprintf(stderr, "lfc-bench: stage B CAN backend %s%s\n", to_string(backend),
+                 opt.can_backend == "auto" ? (backend == CanBackend::memory ? " (auto: this kernel has no SocketCAN)"
+                                                                            : " (auto: the kernel has SocketCAN)")
+                                           : "");
     try {
       daemon = std::make_unique<DaemonStage>(DaemonStageConfig{opt.daemon, opt.daemon_config, self_exe(), tmpdir,
-                                                               lfcd.can_interface, lfcd.dds.qos_file,
+                                                               backend, lfcd.can_interface, lfcd.dds.qos_file,
                                                                lfcd.dds.topics.mocap_pose, lfcd.dds.domain_id});
     } catch (const can::CanError& e) {
-      throw std::runtime_error(std::string("stage B needs SocketCAN: ") + e.what() +
-                               " (on a kernel without CAN: scripts/vcan-run -- lfc-bench ...)");
+      throw std::runtime_error(std::string("stage B with --can-backend socketcan needs SocketCAN: ") + e.what() +
+                               " (on a kernel without CAN: --can-backend memory, or scripts/vcan-run -- lfc-bench ...)");
     }
   }
   const std::int64_t slice_ns = opt.slice_ms * 1'000'000;

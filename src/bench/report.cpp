@@ -86,7 +86,7 @@ std::string format_table(const Results& r) {
   std::ostringstream o;
   o << "lfc-bench: " << r.cpus << " CPUs, kernel " << r.kernel << ", " << (r.load ? "stress-ng load" : "no load")
     << ", " << num(r.duration_s) << " s in " << r.rounds << " rounds of " << r.slices_per_round << " x " << r.slice_ms << " ms slices\n";
-  o << "CAN stage: " << r.can_backend << "\n\n";
+  o << "CAN stage: " << r.can_backend << (r.can_backend_note.empty() ? "" : ": " + r.can_backend_note) << "\n\n";
   char head[200];
   std::snprintf(head, sizeof head, "%-44s %8s %9s %9s %9s %9s\n", "stage (us)", "count", "p50", "p99", "p99.9", "max");
   o << head;
@@ -119,6 +119,7 @@ std::string format_json(const Results& r) {
   o << "  \"machine\": {\"cpus\": " << r.cpus << ", \"kernel\": " << quoted(r.kernel)
     << ", \"load\": " << (r.load ? "true" : "false") << ", \"duration_s\": " << num(r.duration_s)
     << ", \"slice_ms\": " << r.slice_ms << ", \"rounds\": " << r.rounds << ", \"slices_per_round\": " << r.slices_per_round << ", \"can_backend\": " << quoted(r.can_backend)
+    << ", \"can_backend_note\": " << quoted(r.can_backend_note)
     << "},\n";
   o << "  \"stages\": {\n    \"dds_hop\": " << json_percentiles(r.dds_hop) << ",\n    \"e2e\": "
     << (r.e2e ? json_percentiles(*r.e2e) : "null") << ",\n    \"e2e_stages\": {";

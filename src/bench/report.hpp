@@ -2,8 +2,9 @@
 // The benchmark's results, the table printed at the end and the JSON file (--json).
 // JSON layout (every key is always present; a figure that was not measured is null):
 //   { "tool", "machine": {cpus, kernel, load, duration_s, slice_ms, rounds, slices_per_round,
-//                  can_backend},
-//     "stages": { "dds_hop": P, "e2e": P, "e2e_stages": {name: P, ...} },
+//                  can_backend ("socketcan" | "memory" | "none"), can_backend_note},
+//     "stages": { "dds_hop": P, "e2e": P, "e2e_stages": {name: P, ...} (stages.hpp's
+//                 kStageNames when stage B ran, {} otherwise) },
 //     "loops": [ {name, priority, interval_us, "wakeup": P, "cyclictest": P, "ratio_p99"} ],
 //     "ratios": { "e2e_p99_over_dds_p99", "wakeup_p99_over_cyclictest_p99": {loop: r} },
 //     "daemon": { ran, note, cpu_percent_of_one_core, rss_mib, peak_rss_mib, alloc_violations },
@@ -46,7 +47,8 @@ struct Results {
   std::int64_t slice_ms = 0;
   int rounds = 0;
   int slices_per_round = 3;  // A, [B,] C1 (lfc loops), C2 (cyclictest)
-  std::string can_backend;  // what carried the CAN stage, or why none did
+  std::string can_backend = "none";  // "socketcan" | "memory" | "none" (stage B not run)
+  std::string can_backend_note;      // what carried the CAN stage, or why none did
   Percentiles dds_hop;
   std::uint64_t dds_received = 0;
   std::optional<Percentiles> e2e;

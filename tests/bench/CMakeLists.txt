@@ -11,10 +11,15 @@ if(TARGET lfc-bench)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_args_test.sh $<TARGET_FILE:lfc-bench>)
   set_tests_properties(bench.lfc_bench.bad_arguments PROPERTIES LABELS bench TIMEOUT 60)
 endif()
-# Stage B through lfcd needs SocketCAN: labelled vcan too, so it runs in scripts/test's vcan stage.
+# Stage B through lfcd on SocketCAN: labelled vcan too, so it runs in scripts/test's vcan stage;
+# and on lfcd's in-memory bus (label bench: runs on any kernel, this host's included).
 if(TARGET lfc-bench AND TARGET lfcd)
   add_test(NAME bench.lfc_bench.e2e_smoke
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:lfc-bench> ${CMAKE_CURRENT_BINARY_DIR}/smoke_e2e.json
-                   $<TARGET_FILE:lfcd>)
+                   $<TARGET_FILE:lfcd> socketcan)
   set_tests_properties(bench.lfc_bench.e2e_smoke PROPERTIES LABELS "bench;vcan" TIMEOUT 300)
+  add_test(NAME bench.lfc_bench.e2e_memory_smoke
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:lfc-bench> ${CMAKE_CURRENT_BINARY_DIR}/smoke_e2e_memory.json
+                   $<TARGET_FILE:lfcd> memory)
+  set_tests_properties(bench.lfc_bench.e2e_memory_smoke PROPERTIES LABELS bench TIMEOUT 180)
 endif()

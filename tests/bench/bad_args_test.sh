@@ -21,5 +21,7 @@ expect "lfc-bench: unknown argument '--fast'" --fast
 expect "lfc-bench: --domain: 300 is outside [0, 232]" --domain 300
 expect "lfc-bench: bad config: /nonexistent/lfcd.yaml: file not found" --config /nonexistent/lfcd.yaml
 expect "lfc-bench: publish: --qos-file and --topic are required" publish --domain 1
+expect "lfc-bench: --can-backend: 'vcan' is not one of auto, socketcan, memory" --daemon /bin/true --can-backend vcan
+expect "lfc-bench: --can-backend needs --daemon" --can-backend memory
 [ "$fail" = 0 ] && echo "bad_args_test: all errors named"
 exit "$fail"

@@ -1,14 +1,17 @@
 #!/bin/sh
 # Smoke run of lfc-bench: a short run must produce every JSON field (figures are not judged).
-# usage: smoke_test.sh LFC_BENCH JSON_OUT [LFCD]   (with LFCD: stage B too, needs vcan0)
+# usage: smoke_test.sh LFC_BENCH JSON_OUT [LFCD [BACKEND]]
+#   with LFCD: stage B too; BACKEND socketcan (needs vcan0), memory (lfcd's in-memory bus, any
+#   kernel) or auto (the default: what lfc-bench picks)
 set -eu
 bench=$1
 out=$2
 daemon=${3:-}
+backend=${4:-auto}
 rm -f "$out"
 # A domain of its own, so concurrent DDS tests on the default domain do not see our traffic.
 if [ -n "$daemon" ]; then
-  "$bench" --duration-s 4 --slice-ms 500 --domain 97 --daemon "$daemon" --json "$out"
+  "$bench" --duration-s 4 --slice-ms 500 --domain 97 --daemon "$daemon" --can-backend "$backend" --json "$out"
 else
   "$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
 fi
@@ -27,6 +30,18 @@ if [ -n "$daemon" ]; then
   check '.stages.e2e.count > 0' "e2e has samples"
   check '(.daemon.ran == true) and (.daemon.cpu_percent_of_one_core|type=="number") and (.daemon.rss_mib|type=="number")' "daemon figures"
   check '.ratios.e2e_p99_over_dds_p99 | type == "number"' "e2e ratio"
+  check '.stages.e2e_stages | keys == ["can_write_to_can_receive","dds_receive_to_reference","position_to_can_write","publish_to_dds_receive","reference_to_position"]' "every e2e stage"
+  check "all(.stages.e2e_stages[]; ($P) and (.count > 0))" "e2e stage percentiles with samples"
+  check '.daemon.alloc_violations | (. == null) or (type == "number")' "daemon allocation count"
+  if [ "$backend" = auto ]; then
+    check '.machine.can_backend == "socketcan" or .machine.can_backend == "memory"' "CAN backend named"
+  else
+    check ".machine.can_backend == \"$backend\"" "CAN backend $backend"
+  fi
+  check '(.machine.can_backend_note|type=="string") and (.machine.can_backend_note|length > 0)' "CAN backend note"
+else
+  check '.machine.can_backend == "none"' "no CAN backend without stage B"
+  check '.stages.e2e_stages == {}' "no e2e stages without stage B"
 fi
 check '(.machine.cpus > 0) and (.machine.kernel|type=="string") and (.machine.load == false) and (.machine.duration_s > 0) and (.machine.slice_ms == 500) and (.machine.rounds >= 1) and (.machine.slices_per_round >= 3) and (.machine.can_backend|type=="string")' "machine block"
 check ".stages.dds_hop | $P" "dds_hop percentiles"
