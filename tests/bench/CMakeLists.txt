@@ -1,6 +1,6 @@
 # Unit tests of the benchmark's arithmetic and parsers (label unit), and a short smoke run of
 # lfc-bench (label bench: not under the sanitizers) checking that every JSON field is produced.
-lfc_test(test_bench_core SOURCES test_histogram.cpp test_cyclictest.cpp test_report.cpp LIBS lfc::bench_core)
+lfc_test(test_bench_core SOURCES test_histogram.cpp test_cyclictest.cpp test_report.cpp test_stages.cpp LIBS lfc::bench_core)
 target_compile_definitions(test_bench_core PRIVATE LFC_BENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 if(TARGET lfc-bench)
@@ -22,4 +22,10 @@ if(TARGET lfc-bench AND TARGET lfcd)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:lfc-bench> ${CMAKE_CURRENT_BINARY_DIR}/smoke_e2e_memory.json
                    $<TARGET_FILE:lfcd> memory)
   set_tests_properties(bench.lfc_bench.e2e_memory_smoke PROPERTIES LABELS bench TIMEOUT 180)
+endif()
+
+# lfcd's stage stamps and in-memory CAN backend as the benchmark reads them (label unit).
+if(TARGET lfc::lfcd)
+  lfc_test(test_bench_stage_stamps SOURCES test_stage_stamps.cpp LIBS lfc::lfcd lfc::bench_core)
+  target_compile_definitions(test_bench_stage_stamps PRIVATE LFC_TEST_LFCD_CONFIG="${PROJECT_SOURCE_DIR}/config/lfcd.yaml")
 endif()
