@@ -137,6 +137,39 @@ TEST(LfcTopic, PubCommandWaitsForTheAckAndReportsRejections) {
   daemon.join();
 }
 
+// `command`: a session of commands, one per stdin line, each acked on its own line; a bad line
+// is reported with its number and the session goes on to the next.
+TEST(LfcTopic, CommandSessionAcksEachStdinLineAndReportsBadLines) {
+  Participant p(test_domain(), default_qos_file());
+  const TopicNames topics;
+  CommandSubscriber sub(p, topics, CommandLimits{});
+  std::atomic<bool> stop{false};
+  std::atomic<int> received{0};
+  std::thread daemon([&] {
+    CommandRequest c;
+    while (!stop) {
+      if (sub.poll(c)) {
+        ++received;
+        sub.ack(c, c.kind != CommandKind::Land, "not flying");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  const auto r = run("printf '# a flight\\ntakeoff --altitude 1.2 --request-id 51\\n\\ntakeoff --speed fast\\n"
+                     "land --request-id 53\\narm --request-id 54\\n' | " + tool("command rt/lfc/command"));
+  stop = true;
+  daemon.join();
+  EXPECT_EQ(r.exit_code, 1) << r.out;  // one rejection and one bad line
+  const auto lines = lines_of(r.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front(), "ready");
+  EXPECT_NE(r.out.find("ack request_id 51: accepted"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("error: line 4: --speed: 'fast' is not a number"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ack request_id 53: rejected: not flying"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ack request_id 54: accepted"), std::string::npos) << r.out;
+  EXPECT_EQ(received.load(), 3) << "the bad line sent nothing";
+}
+
 TEST(LfcTopic, UnknownTopicIsReportedByName) {
   const auto r = run(tool("echo rt/lfc_test/nobody --timeout 1"));
   EXPECT_EQ(r.exit_code, 3);

@@ -45,30 +45,47 @@ fi
 sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' -e "s#^scenario: experiment_arc\$#scenario: $scenario#" config/sim.yaml > "$out/sim.yaml"
 
 log() { echo "[$(date +%T)] $*" | tee -a "$out/commands.log" >&2; }
-# The command tool (at nice 19 it no longer discovered the daemon within its 3 s in the guest).
 topic() { "$bin/lfc-topic" "$@"; }
-rm -f "$out/sim.in"; mkfifo "$out/sim.in"
+rm -f "$out/sim.in" "$out/cmd.in"; mkfifo "$out/sim.in" "$out/cmd.in"
 exec 3<>"$out/sim.in"
-"$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 > "$out/sim.log" 2>&1 &
+# One command session for the whole flight, started first: creating a DDS participant is the slow
+# part in the guest (10-15 s of its one CPU), so one per command stalled the simulator mid-flight.
+# Its stdin is the read end of cmd.in; this script holds the only write end (fd 4, which no other
+# child inherits), so closing fd 4 ends the session.
+topic --config "$out/lfcd.yaml" command rt/lfc/command --ack-timeout 10 --timeout 30 < "$out/cmd.in" 3>&- > "$out/commands.out" 2>&1 &
+ctl=$!
+exec 4> "$out/cmd.in"
+for _ in $(seq 1 120); do grep -q '^ready' "$out/commands.out" && break; sleep 0.5; done
+"$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- > "$out/sim.log" 2>&1 &
 sim=$!
 rec=""
 if [ "${LFC_SIL_RECORD:-0}" = 1 ]; then
   # Started before the daemon so its discovery burst is over before arming; a few topics only.
   topic --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
-    rt/lfc/reference rt/lfc/mode rt/lfc/obstacles > "$out/record.log" 2>&1 &
+    rt/lfc/reference rt/lfc/mode rt/lfc/obstacles 3>&- 4>&- > "$out/record.log" 2>&1 &
   rec=$!
   sleep 4
 fi
 sleep 2
-"$bin/lfcd" --config "$out/lfcd.yaml" > "$out/lfcd.log" 2>&1 &
+"$bin/lfcd" --config "$out/lfcd.yaml" 3>&- 4>&- > "$out/lfcd.log" 2>&1 &
 daemon=$!
 status=0
-cmd() {  # cmd KIND: sends one command, waits for its ack
-  if topic pub rt/lfc/command --command "$1" --ack-timeout 10 >> "$out/commands.log" 2>&1; then
-    log "$1 accepted"
-  else
-    log "$1 REFUSED"; status=1
-  fi
+request=100
+send() {  # send KIND [OPTIONS]: one command through the session; 0 when its ack says accepted
+  request=$((request + 1))
+  echo "$* --request-id $request" >&4
+  local deadline=$(( $(date +%s) + 60 ))
+  while [ "$(date +%s)" -lt "$deadline" ]; do
+    if grep -qE "^ack request_id $request: " "$out/commands.out"; then
+      grep -qE "^ack request_id $request: accepted" "$out/commands.out"; return
+    fi
+    grep -q "^error: line $((request - 100)):" "$out/commands.out" && return 1
+    sleep 0.2
+  done
+  return 1
+}
+cmd() {  # cmd KIND: sends one command, logs the outcome
+  if send "$@"; then log "$1 accepted"; else log "$1 REFUSED"; status=1; fi
 }
 mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition matching REGEX
   local deadline=$(( $(date +%s) + $2 ))
@@ -81,9 +98,9 @@ mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition match
 }
 sleep 6
 for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
-  if topic pub rt/lfc/command --command arm --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+  if send arm; then
     log "arm accepted"
-    if topic pub rt/lfc/command --command takeoff --ack-timeout 10 >> "$out/commands.log" 2>&1; then
+    if send takeoff; then
       log "takeoff accepted"; break
     fi
     log "takeoff refused (attempt $attempt)"
@@ -116,5 +133,7 @@ sleep 1
 kill -TERM $daemon; wait $daemon; drc=$?
 log "lfcd exit status $drc"; [ $drc = 0 ] || status=1
 kill -TERM $sim; wait $sim
+exec 4>&-; wait $ctl
+cat "$out/commands.out" >> "$out/commands.log"
 exec 3>&-
 exit $status
