@@ -196,7 +196,8 @@ void DaemonStage::finish(Results& r) {
           ? "SocketCAN " + cfg_.can_interface + " (kernel " + r.kernel + "), CAN receive = kernel stamp at a raw socket"
           : std::string("in-memory bus inside lfcd (lfc::can::MemoryBus; kernel ") + r.kernel +
                 " has no CAN or --can-backend memory): DDS and thread stages on the host scheduler, CAN receive = "
-                "the bus's far end taking the frame, no wire time; not the judged CAN path (vcan is)";
+                "the bus's receive stamp (at enqueue, as the kernel's on vcan), no wire time; not the judged CAN "
+                "path (vcan is)";
   r.daemon_note = "lfcd " + describe_status(st) + " after SIGTERM, disarmed (one stop transfer per sample); " +
                   std::to_string(sends.size()) + " mocap samples, " + std::to_string(frames) + " CAN frames, " +
                   std::to_string(unmatched) + " samples without a command before the next; " +

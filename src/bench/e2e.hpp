@@ -5,8 +5,9 @@
 //   socketcan  lfcd on its can.interface; a raw CAN socket here stamps every frame with the
 //              kernel's receive time (CLOCK_REALTIME);
 //   memory     (a kernel without CAN, or --can-backend memory) lfcd --can-backend memory: its
-//              CAN interface on lfc::can::MemoryBus, whose far end inside lfcd stamps every frame
-//              it takes (CLOCK_REALTIME) into the stage file.
+//              CAN interface on lfc::can::MemoryBus, whose far end inside lfcd writes the bus's
+//              receive stamp of every frame (CLOCK_REALTIME, at enqueue, as the kernel stamps a
+//              vcan frame) into the stage file.
 // lfcd, disarmed, answers every mocap sample with one stop transfer (its CAN thread is woken by
 // the position loop, attitude mode), so the first command transfer completed after send i and
 // before send i+1 is sample i's command: e2e_i = rx - send_i (stages.hpp; a sample without one

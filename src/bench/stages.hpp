@@ -9,7 +9,7 @@
 //   dds_receive_to_reference  reference generated - DDS receive
 //   reference_to_position     position loop done - reference generated
 //   position_to_can_write     the command transfer's last frame written - position loop done
-//   can_write_to_can_receive  the receiving side took that frame - CAN write
+//   can_write_to_can_receive  the receiving side's receive stamp of that frame - CAN write
 // A record is tied to its sample exactly: its sent stamp is the sample's header stamp, i.e. the
 // publisher's send stamp. Its CAN receive is the first command-transfer end received at or after
 // the record's position-loop instant (the CAN thread sends the newest command next), when it

@@ -173,9 +173,9 @@ TEST(StageStampWriter, AnUnwritablePathIsNamed) {
   }
 }
 
-TEST(MemoryBusListener, RecordsWhenItTookEachFrame) {
+TEST(MemoryBusListener, RecordsTheBusReceiveStampOfEachFrame) {
   // GIVEN the listener on the bus's far end WHEN lfcd's side sends two frames THEN two
-  // receipts, stamped after the send, with the frames' IDs and tail bytes
+  // receipts with the bus's receive stamps (taken in send()), the frames' IDs and tail bytes
   auto bus = std::make_unique<can::MemoryBus>();
   auto receipts = std::make_unique<ReceiptQueue>();
   MemoryBusListener listener(bus->b(), receipts.get());
@@ -186,8 +186,10 @@ TEST(MemoryBusListener, RecordsWhenItTookEachFrame) {
   f.len = 2;
   f.data[1] = 0x45;
   ASSERT_EQ(bus->a().send(f), can::IoStatus::ok);
+  const std::int64_t between = realtime_now_ns();
   f.data[1] = 0x46;
   ASSERT_EQ(bus->a().send(f), can::IoStatus::ok);
+  const std::int64_t after = realtime_now_ns();
   for (int i = 0; i < 200 && listener.frames() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   listener.stop();
   BusReceipt r;
@@ -195,8 +197,11 @@ TEST(MemoryBusListener, RecordsWhenItTookEachFrame) {
   EXPECT_EQ(r.can_id, 0x4E2064U);
   EXPECT_EQ(r.tail, 0x45);
   EXPECT_GE(r.receive_realtime_ns, before);
+  EXPECT_LE(r.receive_realtime_ns, between);
   ASSERT_TRUE(receipts->try_pop(r));
   EXPECT_EQ(r.tail, 0x46);
+  EXPECT_GE(r.receive_realtime_ns, between);
+  EXPECT_LE(r.receive_realtime_ns, after);
   EXPECT_FALSE(receipts->try_pop(r));
 }
 

@@ -1,7 +1,5 @@
 #include "memory_listener.hpp"
 
-#include "lfc/common/clock.hpp"
-
 #include <pthread.h>
 
 namespace lfc::lfcd {
@@ -25,10 +23,9 @@ void MemoryBusListener::loop() noexcept {
   can::Frame f;
   while (!stop_.load(std::memory_order_acquire)) {
     if (end_.receive(f, 50) != can::IoStatus::ok) continue;
-    const std::int64_t taken = lfc::realtime_now_ns();
     frames_.fetch_add(1, std::memory_order_relaxed);
     if (receipts_ != nullptr) {
-      (void)receipts_->try_push(BusReceipt{taken, f.id, f.len > 0 ? f.data[f.len - 1] : std::uint8_t{0}});
+      (void)receipts_->try_push(BusReceipt{f.stamp_ns, f.id, f.len > 0 ? f.data[f.len - 1] : std::uint8_t{0}});
     }
   }
 }

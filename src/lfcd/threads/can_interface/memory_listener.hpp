@@ -1,9 +1,12 @@
 #pragma once
 // The far end of lfcd's in-memory CAN bus (can.backend memory, benchmark mode only): a thread
 // that takes every frame lfcd's CAN interface puts on the bus and, when stage stamps are on,
-// records when it took it (BusReceipt, CLOCK_REALTIME) for lfc-bench's CAN-receive stamp; the
-// role the benchmark's raw socket plays on SocketCAN. It answers nothing: lfcd runs disarmed
-// in the benchmark (no flight controller or ESC is simulated, docs/benchmarks.md).
+// records the bus's receive stamp of each (BusReceipt: Frame::stamp_ns, CLOCK_REALTIME, taken
+// when the frame entered this end's queue, as the kernel's SO_TIMESTAMP is on vcan) for
+// lfc-bench's CAN-receive stamp: the role the benchmark's raw socket plays on SocketCAN. The
+// stamp is the bus's, not this thread's take time, so this thread's own scheduling is not
+// counted (it is not counted on SocketCAN either). It answers nothing: lfcd runs disarmed in
+// the benchmark (no flight controller or ESC is simulated, docs/benchmarks.md).
 //
 // Like that socket's reader in lfc-bench, it is an ordinary (SCHED_OTHER) thread.
 // Threading: start()/stop() from the composition root; the loop owns the endpoint.

@@ -5,8 +5,8 @@
 //
 //   StageQueue    can_interface  -> supervisor: one StageStamps per mocap sample that drove a
 //                                   command (shared_state.hpp)
-//   ReceiptQueue  memory listener -> supervisor: one BusReceipt per frame the in-memory bus's
-//                                   other end took (can.backend memory only)
+//   ReceiptQueue  memory listener -> supervisor: one BusReceipt per frame the in-memory bus
+//                                   delivered to its far end (can.backend memory only)
 //
 // File format (lfc-bench's stage B parses it, src/bench/stages.hpp), one record per line, ns:
 //   # comment lines
@@ -30,7 +30,7 @@ namespace lfc::lfcd {
 
 /// One frame taken off the bus by the in-memory bus's listener.
 struct BusReceipt {
-  std::int64_t receive_realtime_ns = 0;  ///< CLOCK_REALTIME when receive() returned it
+  std::int64_t receive_realtime_ns = 0;  ///< the bus's receive stamp (Frame::stamp_ns, CLOCK_REALTIME)
   std::uint32_t can_id = 0;
   std::uint8_t tail = 0;                 ///< last data byte (DroneCAN tail byte), 0 when empty
 };
