@@ -9,9 +9,15 @@ out=$2
 daemon=${3:-}
 backend=${4:-auto}
 rm -f "$out"
-# A domain of its own, so concurrent DDS tests on the default domain do not see our traffic.
+# Domains of their own, so concurrent DDS tests (and the other smoke run) do not see our
+# traffic: 97 for the hop without lfcd; with lfcd, 99 for the hop and 98 for lfcd itself (a copy
+# of config/lfcd.yaml with dds.domain_id changed).
 if [ -n "$daemon" ]; then
-  "$bench" --duration-s 4 --slice-ms 500 --domain 97 --daemon "$daemon" --can-backend "$backend" --json "$out"
+  daemon_config="$out.lfcd.yaml"
+  sed 's/^  domain_id: 0$/  domain_id: 98/' "$(dirname "$0")/../../config/lfcd.yaml" > "$daemon_config"
+  grep -q '^  domain_id: 98$' "$daemon_config" || { echo "smoke_test: could not set dds.domain_id in $daemon_config"; exit 1; }
+  "$bench" --duration-s 4 --slice-ms 500 --domain 99 --daemon "$daemon" --daemon-config "$daemon_config" \
+    --can-backend "$backend" --json "$out"
 else
   "$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
 fi
