@@ -25,8 +25,8 @@ namespace lfc::lfcd {
 namespace {
 
 std::string temp_path() {
-  char name[] = "/tmp/lfc-stage-stamps-XXXXXX";
-  const int fd = ::mkstemp(name);
+  std::string name = "/tmp/lfc-stage-stamps-" + std::string(6, 'X');  // mkstemp's template
+  const int fd = ::mkstemp(name.data());
   if (fd >= 0) ::close(fd);
   return name;
 }

@@ -22,8 +22,8 @@ std::uint32_t message_id(std::uint16_t dtid, std::uint8_t src) {
 class TempFile {
  public:
   explicit TempFile(const std::string& text) {
-    char name[] = "/tmp/lfc-bench-stages-XXXXXX";
-    const int fd = ::mkstemp(name);
+    std::string name = "/tmp/lfc-bench-stages-" + std::string(6, 'X');  // mkstemp's template
+    const int fd = ::mkstemp(name.data());
     if (fd < 0) throw std::runtime_error("mkstemp failed");
     ::close(fd);
     path_ = name;
