@@ -462,8 +462,11 @@ class CommandChannel {
     while (!g_stop && lfc::mono_now_ns() < until) {
       while (acks_.take(ack, info)) {
         if (ack.request_id() != r.request_id) continue;
+        // The daemon's reasons may carry their own "rejected: " prefix; print it once.
+        std::string reason = ack.reason().to_string();
+        if (reason.rfind("rejected: ", 0) == 0) reason.erase(0, 10);
         std::printf("ack request_id %u: %s%s%s\n", ack.request_id(), ack.accepted() ? "accepted" : "rejected",
-                    ack.accepted() ? "" : ": ", ack.reason().c_str());
+                    ack.accepted() ? "" : ": ", reason.c_str());
         std::fflush(stdout);
         return ack.accepted() ? kOk : kFailed;
       }

@@ -2,6 +2,7 @@
 # (configuration schema, systemd notification); the executable is the composition root.
 add_library(lfc_lfcd_core
   config.cpp
+  link_watch.cpp
   sd_notify.cpp
 )
 add_library(lfc::lfcd_core ALIAS lfc_lfcd_core)

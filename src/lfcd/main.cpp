@@ -21,6 +21,7 @@
 #include "lfc/dds/entities.hpp"
 #include "lfc/dds/mocap_reader.hpp"
 #include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/link_watch.hpp"
 #include "lfc/lfcd/sd_notify.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 #include "lfc/rt/alloc_guard.hpp"
@@ -54,7 +55,7 @@ namespace {
 
 void write_stats(const std::string& path, const std::vector<const rt::ThreadMonitor*>& monitors,
                  const CanInterface& can_if, const MissionMetrics& mission, flight::State final_state,
-                 std::int64_t run_ns) {
+                 const std::string& inputs_json, std::int64_t run_ns) {
   std::ofstream js(path);
   if (!js) {
     spdlog::error("stats_file: cannot write '{}'", path);
@@ -87,7 +88,7 @@ void write_stats(const std::string& path, const std::vector<const rt::ThreadMoni
      << "  \"final_state\": \"" << flight::to_string(final_state) << "\",\n"
      << "  \"alloc_guard\": {\"installed\": " << (rt::alloc_guard::installed() ? "true" : "false")
      << ", \"violations\": " << counters.violations << "},\n"
-     << "  \"commands_sent\": " << can_if.commands_sent() << ",\n  \"stop_commands_sent\": " << can_if.stops_sent()
+     << inputs_json << "  \"commands_sent\": " << can_if.commands_sent() << ",\n  \"stop_commands_sent\": " << can_if.stops_sent()
      << ",\n  \"run_s\": " << static_cast<double>(run_ns) * 1e-9 << "\n}\n";
 }
 
@@ -228,6 +229,10 @@ int run(int argc, char** argv) {
   const std::int64_t watchdog_period_ns = notifier.watchdog_interval_us() * 500;  // half the interval
   std::int64_t next_watchdog = start_ns, next_stats = start_ns + static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
   bool guard_armed = false;
+  LinkWatch links(static_cast<std::int64_t>(cfg.flight.mocap_lost_ms * 1e6));
+  MocapState link_mocap;
+  BusHealth link_bus;
+  std::vector<LinkEvent> link_events;
   const timespec no_wait{0, 0};
   std::int64_t next_tick = start_ns;
   for (;;) {
@@ -252,6 +257,18 @@ int run(int argc, char** argv) {
       s.deadline_misses += m->snapshot().missed_deadlines;
     }
     supervisor.write(s);
+    // Links to the vehicle as they come and go (also while DISARMED, when no failsafe speaks).
+    (void)mocap.read(link_mocap);
+    (void)bus.read(link_bus);
+    link_events.clear();
+    links.update(now, link_mocap, link_bus, link_events);
+    for (const LinkEvent& e : link_events) {
+      if (e.warning) {
+        spdlog::warn("{}", e.text);
+      } else {
+        spdlog::info("{}", e.text);
+      }
+    }
     if (stage_writer) (void)stage_writer->drain(*stage_queue, receipt_queue.get());
     // After a settling second every RT loop must run without touching the heap.
     if (!guard_armed && now - start_ns > 1'000'000'000) {
@@ -293,7 +310,24 @@ int run(int argc, char** argv) {
   (void)metrics.read(mm);
   ReferenceState last;
   (void)reference.read(last);
-  if (!cfg.stats_file.empty()) write_stats(cfg.stats_file, monitors, can_if, mm, last.state, mono_now_ns() - start_ns);
+  if (!cfg.stats_file.empty()) {
+    // What the boundaries refused over the run (the CAN thread is joined: its node is ours now).
+    const auto& mc = mocap_reader.processor().counters();
+    const dronecan::RxStats& rx = node.rx_stats();
+    const std::uint32_t foreign = rx.of(dronecan::RxStatus::not_extended) + rx.of(dronecan::RxStatus::service_frame) +
+                                  rx.of(dronecan::RxStatus::unknown_type);
+    const std::string inputs =
+        "  \"mocap\": {\"received\": " + std::to_string(mc.received.load()) +
+        ", \"accepted\": " + std::to_string(mc.accepted.load()) +
+        ", \"rejected_nan\": " + std::to_string(mc.rejected_nan.load()) +
+        ", \"rejected_jump\": " + std::to_string(mc.rejected_jump.load()) +
+        ", \"rejected_stale\": " + std::to_string(mc.rejected_stale.load()) +
+        ", \"rejected_out_of_order\": " + std::to_string(mc.rejected_out_of_order.load()) +
+        ", \"rejected_future\": " + std::to_string(mc.rejected_future.load()) + "},\n" +
+        "  \"can\": {\"rx_malformed\": " + std::to_string(rx.malformed()) + ", \"rx_foreign\": " +
+        std::to_string(foreign) + ", \"rx_incomplete\": " + std::to_string(rx.incomplete) + "},\n";
+    write_stats(cfg.stats_file, monitors, can_if, mm, last.state, inputs, mono_now_ns() - start_ns);
+  }
   spdlog::info("stopped in state {}; {} stop commands sent", flight::to_string(last.state), can_if.stops_sent());
   return 0;
 }

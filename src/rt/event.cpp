@@ -28,19 +28,27 @@ void Event::signal() noexcept {
   }
 }
 
-WaitResult Event::wait_for(std::int64_t timeout_ns) noexcept {
-  const std::int64_t deadline = mono_now_ns() + (timeout_ns < 0 ? 0 : timeout_ns);
+WaitResult Event::wait_for(std::int64_t timeout_ns, std::int64_t started_ns) noexcept {
+  const std::int64_t timeout = timeout_ns < 0 ? 0 : timeout_ns;
+  // The clock is read only when the wait is interrupted and the caller gave no start time: on a
+  // machine without a vDSO clock (the test guest) every clock read is a system call.
+  const std::int64_t start = started_ns >= 0 ? started_ns : mono_now_ns();
+  std::int64_t left = timeout;
   for (;;) {
-    std::uint64_t count = 0;
-    if (::read(fd_, &count, sizeof count) == static_cast<ssize_t>(sizeof count)) return WaitResult::kSignaled;
-    if (errno != EAGAIN && errno != EINTR) return WaitResult::kError;
-    const std::int64_t left = deadline - mono_now_ns();
-    if (left <= 0) return WaitResult::kTimeout;
     pollfd p{fd_, POLLIN, 0};
     const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
     const int r = ::ppoll(&p, 1, &ts, nullptr);
-    if (r < 0 && errno != EINTR) return WaitResult::kError;
-    // r == 0 (timeout) or readable or EINTR: loop re-reads and re-checks the time.
+    if (r == 0) return WaitResult::kTimeout;
+    if (r > 0) {
+      std::uint64_t count = 0;
+      if (::read(fd_, &count, sizeof count) == static_cast<ssize_t>(sizeof count)) return WaitResult::kSignaled;
+      if (errno != EAGAIN && errno != EINTR) return WaitResult::kError;
+    } else if (errno != EINTR) {
+      return WaitResult::kError;
+    }
+    // Interrupted (or readable and drained meanwhile): wait out the rest of the timeout.
+    left = start + timeout - mono_now_ns();
+    if (left <= 0) return WaitResult::kTimeout;
   }
 }
 

@@ -329,7 +329,7 @@ void RtThread::run_event() noexcept {
   CycleContext ctx;
   for (std::uint64_t index = 0; !stop_.load(std::memory_order_acquire); ++index) {
     const std::int64_t wait_start = mono_now_ns();
-    const WaitResult r = wake_->wait_for(timeout);
+    const WaitResult r = wake_->wait_for(timeout, wait_start);
     // A broken eventfd must not turn into a busy loop: behave as if the wait timed out.
     if (r == WaitResult::kError) sleep_until(wait_start + timeout);
     if (stop_.load(std::memory_order_acquire)) break;

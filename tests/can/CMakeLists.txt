@@ -10,7 +10,7 @@ target_compile_definitions(test_dsdl_signature PRIVATE LFC_DSDL_DIR="${PROJECT_S
 # The lfc-can tool, run as a program (label unit: no CAN needed).
 foreach(case
     encode_raw_command_golden encode_multi_frame_golden encode_node_status_golden decode_golden_to_json
-    decode_candump_log_from_stdin round_trip_every_type encode_unknown_field_is_named
+    decode_candump_log_from_stdin decode_stamps_give_the_capture_time_of_the_last_frame round_trip_every_type encode_unknown_field_is_named
     encode_out_of_range_is_named encode_unknown_type_is_named encode_bad_option
     decode_malformed_line_is_reported_and_the_rest_decoded decode_crc_mismatch_is_reported
     decode_truncated_transfer_is_reported decode_foreign_frames_are_notes_only decode_survives_arbitrary_bytes

@@ -1,6 +1,7 @@
 lfc_test(test_lfcd_config SOURCES test_config.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_sd_notify SOURCES test_sd_notify.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_bus_freshness SOURCES test_bus_freshness.cpp LIBS lfc::lfcd_core)
+lfc_test(test_lfcd_link_watch SOURCES test_link_watch.cpp LIBS lfc::lfcd_core)
 
 # systemd units and networkd files: `systemd-analyze verify` on the service (ExecStart pointed
 # at a real executable), and every networkd Section.Key checked against systemd-networkd's table.

@@ -37,8 +37,11 @@ class Event {
   void signal() noexcept;
 
   /// Waits up to `timeout_ns` (>= 0) for a signal and consumes it. EINTR is retried with the
-  /// remaining time. RT-safe (a blocking wait is the point, there is no lock and no allocation).
-  WaitResult wait_for(std::int64_t timeout_ns) noexcept;
+  /// remaining time, counted from `started_ns` (the caller's CLOCK_MONOTONIC reading at the start
+  /// of the wait) when given, else from a clock reading taken on entry. System calls: one ppoll
+  /// and, when signalled, one read. RT-safe (a blocking wait is the point, there is no lock and no
+  /// allocation).
+  WaitResult wait_for(std::int64_t timeout_ns, std::int64_t started_ns = -1) noexcept;
 
   /// CLOCK_MONOTONIC time of the latest signal(), 0 before the first. Any thread; RT-safe.
   [[nodiscard]] std::int64_t last_signal_ns() const noexcept {

@@ -1,7 +1,8 @@
 // lfc-can: a DroneCAN tool for people working on the bus (see docs/dronecan.md).
 //
 //   lfc-can encode TYPE key=value... [--src N] [--prio P] [--tid T]   -> candump-style ID#DATA lines
-//   lfc-can decode [FILE]        candump -L or ID#DATA lines (stdin by default) -> JSON per transfer
+//   lfc-can decode [--stamps] [FILE]  candump -L or ID#DATA lines (stdin by default) -> JSON per
+//                                transfer; --stamps adds "t": the capture time (s) of its last frame
 //   lfc-can dump IFACE [-n N]    the same, live from a SocketCAN interface
 //
 // Exit status: 0 fine; 1 malformed input (unparsable line, dropped malformed frame, payload
@@ -48,7 +49,8 @@ struct UsageError : std::runtime_error {
 
 const char* const kUsage =
     "usage: lfc-can encode TYPE key=value... [--src N] [--prio P] [--tid T]\n"
-    "       lfc-can decode [FILE]      (candump -L or ID#DATA lines; stdin when FILE is absent or '-')\n"
+    "       lfc-can decode [--stamps] [FILE]  (candump -L or ID#DATA lines; stdin when FILE is absent or '-';\n"
+    "                                         --stamps adds \"t\": the capture time in s of the last frame)\n"
     "       lfc-can dump IFACE [-n COUNT]\n"
     "types: uavcan.protocol.NodeStatus uavcan.equipment.esc.RawCommand uavcan.equipment.esc.Status\n"
     "       uavcan.equipment.ahrs.Solution lfc.AttitudeSetpoint\n"
@@ -310,7 +312,7 @@ bool fields_json(const dc::RxTransfer& t, std::string& out) {
 /// Feeds frames to a Reassembler, prints completed transfers, reports problems.
 class Decoder {
  public:
-  Decoder() : rx_(dc::kKnownTypes) {}
+  explicit Decoder(bool stamps = false) : rx_(dc::kKnownTypes), stamps_(stamps) {}
 
   void frame(const lfc::can::Frame& f, std::int64_t now_ns, const std::string& where) {
     const dc::RxStatus s = rx_.accept(f, now_ns);
@@ -324,8 +326,13 @@ class Decoder {
         malformed_ = true;
         return;
       }
-      std::printf("{\"type\":\"%s\",\"src\":%u,\"prio\":%u,\"tid\":%u%s}\n", t.type->name, t.src, t.priority,
-                  t.transfer_id, fields.c_str());
+      char stamp[48] = "";
+      if (stamps_ && now_ns != 0) {
+        std::snprintf(stamp, sizeof stamp, ",\"t\":%lld.%06lld", static_cast<long long>(now_ns / 1'000'000'000),
+                      static_cast<long long>((now_ns % 1'000'000'000) / 1000));
+      }
+      std::printf("{\"type\":\"%s\",\"src\":%u,\"prio\":%u,\"tid\":%u%s%s}\n", t.type->name, t.src, t.priority,
+                  t.transfer_id, stamp, fields.c_str());
       std::fflush(stdout);
       ++transfers_;
       return;
@@ -350,6 +357,7 @@ class Decoder {
 
  private:
   dc::Reassembler rx_;
+  bool stamps_ = false;
   bool malformed_ = false;
   std::size_t transfers_ = 0;
 };
@@ -395,7 +403,10 @@ int cmd_encode(const std::vector<std::string>& args) {
   return 0;
 }
 
-int cmd_decode(const std::vector<std::string>& args) {
+int cmd_decode(std::vector<std::string> args) {
+  const auto flag = std::find(args.begin(), args.end(), "--stamps");
+  const bool stamps = flag != args.end();
+  if (stamps) args.erase(flag);
   if (args.size() > 1) throw UsageError("decode takes at most one FILE");
   std::string name = args.empty() ? "-" : args[0];
   std::ifstream file;
@@ -410,7 +421,7 @@ int cmd_decode(const std::vector<std::string>& args) {
   } else {
     name = "<stdin>";
   }
-  Decoder d;
+  Decoder d(stamps);
   std::string line;
   std::size_t line_no = 0;
   std::int64_t last_ns = 0;

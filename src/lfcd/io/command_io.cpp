@@ -13,6 +13,7 @@ CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, 
                      rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
     : commands_in_(participant, config.dds.topics, dds::CommandLimits{}),
       obstacles_in_(participant, config.dds.topics.obstacles, dds::QosClass::Stream),
+      mission_name_(config.mission_name),
       commands_(commands),
       answers_(answers),
       obstacles_(obstacles),
@@ -81,6 +82,14 @@ void CommandIo::loop() {
         ov_.kill = true;
         override_.write(ov_);
         can_wake_.signal();  // stop frames go out now, not at the next mocap sample
+      }
+      if (req.kind == dds::CommandKind::StartTrajectory && req.trajectory.view() != mission_name_) {
+        // One mission per daemon (config `mission:`): a different name is a mistake, not a request.
+        const std::string why = "rejected: unknown trajectory '" + std::string(req.trajectory.view()) +
+                                "': this daemon flies '" + mission_name_ + "' (config mission:)";
+        commands_in_.ack(req, false, why);
+        spdlog::warn("command {} (id {}) {}", dds::to_string(req.kind), req.request_id, why);
+        continue;
       }
       if (!commands_.try_push(req)) {
         commands_in_.ack(req, false, "rejected: command queue full");

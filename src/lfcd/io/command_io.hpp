@@ -1,7 +1,8 @@
 #pragma once
 // lfcd's command thread (not real-time): DDS in and acknowledgements out.
-//   - rt/lfc/command: validated by lfc::dds::CommandSubscriber (bad ones are answered there),
-//     queued to the reference generator; a kill also sets OutputOverride::kill and wakes the
+//   - rt/lfc/command: validated by lfc::dds::CommandSubscriber (bad ones are answered there);
+//     a start_trajectory naming another trajectory than the configured mission is rejected here;
+//     the rest are queued to the reference generator; a kill also sets OutputOverride::kill and wakes the
 //     CAN interface at once, so the stop does not wait for the next mocap sample;
 //   - answers from the state machine -> rt/lfc/command_ack (with the reason when rejected); an
 //     accepted disarm clears the kill override;
@@ -21,6 +22,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include <atomic>
+#include <string>
 #include <thread>
 
 namespace lfc::lfcd {
@@ -45,6 +47,7 @@ class CommandIo {
 
   dds::CommandSubscriber commands_in_;
   dds::Reader<lfc_msgs::msg::ObstacleArrayPubSubType> obstacles_in_;
+  std::string mission_name_;
   CommandQueue& commands_;
   AnswerQueue& answers_;
   rt::LatestValue<ObstacleBuffer>& obstacles_;

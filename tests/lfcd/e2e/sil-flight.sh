@@ -1,36 +1,54 @@
 #!/usr/bin/env bash
-# tests/lfcd/e2e/sil-flight.sh BIN_DIR OUT_DIR [SCENARIO...]: one software-in-the-loop flight,
-# lfc-sim and lfcd as two processes over DDS and vcan0. Run it where vcan0 exists (inside
-# scripts/vcan-run). Used by scripts/demo and by the vcan end-to-end tests.
+# tests/lfcd/e2e/sil-flight.sh BIN_DIR OUT_DIR: one software-in-the-loop flight, lfc-sim and lfcd
+# as two processes over DDS and vcan0, commanded through one `lfc-topic command` session. Run it
+# where vcan0 exists (inside scripts/vcan-run). Used by scripts/demo and the vcan end-to-end tests
+# (check_flight.sh judges the figures).
 #
-# Environment: LFC_SIL_SCENARIO (config/sim-scenarios name flown by both processes, default
-# experiment_arc), LFC_SIL_MISSION_S (mission duration, default the scenario's), LFC_SIL_FAULT ("" or a
-# lfc-sim stdin fault command sent mid-mission), LFC_SIL_FAULT_AT_S (seconds into the mission, 10),
-# LFC_SIL_KILL=1 (kill instead of landing), LFC_SIL_RECORD=1 (MCAP recording with lfc-topic).
+# Environment:
+#   LFC_SIL_SCENARIO    config/sim-scenarios name flown by both processes (experiment_arc)
+#   LFC_SIL_MISSION_S   mission duration (default the scenario's)
+#   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (50, see below)
+#   LFC_SIL_FAULT       a lfc-sim stdin fault command sent LFC_SIL_FAULT_AT_S (10) s into the mission
+#   LFC_SIL_END         land (the mission, then land) | kill (a kill command LFC_SIL_END_AT_S (5) s
+#                       into the mission) | kill_daemon (SIGKILL to lfcd in HOLD)
+#   LFC_SIL_NOISE=1     during the mission: random extended frames from cangen on vcan0, a burst of
+#                       NaN mocap and a mocap jump, and out-of-range / not-allowed commands
+#   LFC_SIL_BUS_LOG=1   candump -L vcan0 into OUT_DIR/bus.log for the whole flight
+#   LFC_SIL_RECORD=1    MCAP recording of a few topics with lfc-topic
 # Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
-# sim_trajectory.csv, commands.log, flight.mcap}. Exit 0 when the sequence ran (the callers judge
-# the figures), 1 when a process died or a command was refused.
+# sim_trajectory.csv, commands.log (this script's steps and the session's ack lines),
+# events.env (wall-clock epoch seconds of the kill / daemon kill), bus.log, flight.mcap}.
+# Exit 0 when the sequence ran, 1 when a process died or a command was refused.
+#
+# The one-CPU user-mode-Linux guest: every system call, clock read included, costs 70-250 us
+# there and starting a process takes a second of its CPU, so (1) this script waits with bash
+# builtins only (no grep/sleep/date processes in its polling loops), (2) mocap runs at
+# LFC_SIL_MOCAP_HZ = 50 with the daemon's loop periods, deadlines (0.8 period) and event
+# timeouts scaled to it, (3) ahrs.Solution runs at 25 Hz, telemetry at 2 Hz, the CAN keep-alive
+# at 50 ms, (4) the arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap
+# reader samples up to 300 ms old, ahrs.Solution up to LFC_SIL_AHRS_TIMEOUT_MS (1500) old, the
+# mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1500), the deadline-miss
+# failsafe at LFC_SIL_MISS_LIMIT (200) per second (misses are still counted and reported), and
+# (5) the simulator runs above lfcd's SCHED_FIFO threads (see below). Everything else is the
+# shipped configuration.
 set -uo pipefail
 bin=$1 out=$2
 root=$(cd "$(dirname "$0")/../../.." && pwd)
 mkdir -p "$out"
 cd "$root"
 scenario=${LFC_SIL_SCENARIO:-experiment_arc}
-# Guest settings: every system call costs 150-250 us in the one-CPU user-mode-Linux guest, whose
-# CPU is shared with the host's other work (a loaded host left the guest ~20 Hz of mocap), so:
-# ahrs.Solution at 25 Hz instead of 200, telemetry at 2 Hz, the CAN keep-alive at 50 ms, the
-# arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap reader samples up
-# to 300 ms old, ahrs.Solution up to 1500 ms old (the simulator itself stalls for up to 0.5 s there), and the mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1500 ms:
-# starting a command tool stalls mocap delivery for 100-200 ms there). Everything else is the
-# shipped configuration. The deadline-miss failsafe is raised to LFC_SIL_MISS_LIMIT (200) per second:
-# the guest misses 8 ms deadlines whenever the host is busy (the misses are still counted).
-# LFC_SIL_RT_PRIORITY=N overrides the four threads' SCHED_FIFO priorities (0 = SCHED_OTHER: on an
-# overloaded one-CPU guest FIFO threads starve the simulator that feeds them).
+end=${LFC_SIL_END:-land}
+hz=${LFC_SIL_MOCAP_HZ:-50}
+period_us=$((1000000 / hz))
 sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
     -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #" \
     -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${LFC_SIL_MIN_RATE_HZ:-20} #" \
     -e "s#^  rate_hz: 10  #  rate_hz: 2   #" \
-    -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: 20000#event_timeout_us: 50000#" \
+    -e "s#^    period_us: 10000\b#    period_us: $period_us#" \
+    -e "s#^    deadline_us: 8000\b#    deadline_us: $((period_us * 8 / 10))#" \
+    -e "s#^    event_timeout_us: 20000\b#    event_timeout_us: $((period_us * 2))#" \
+    -e "s#^    event_timeout_us: 30000\b#    event_timeout_us: $((period_us * 3))#" \
+    -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 50000#" \
     -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #" \
     -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #" \
     -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #" \
@@ -42,98 +60,169 @@ sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
   sed -i -E "s/^    priority: [0-9]+/    priority: $LFC_SIL_RT_PRIORITY/" "$out/lfcd.yaml"
 fi
-sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' -e "s#^scenario: experiment_arc\$#scenario: $scenario#" config/sim.yaml > "$out/sim.yaml"
+sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' -e "s#^scenario: experiment_arc\$#scenario: $scenario#" \
+    -e "s#^  rate_hz: 100 #  rate_hz: $hz #" -e "s#^io_rate_hz: 100 #io_rate_hz: $hz #" \
+    config/sim.yaml > "$out/sim.yaml"
+mission_s=${LFC_SIL_MISSION_S:-}
+if [ -z "$mission_s" ]; then
+  while read -r key value _; do [ "$key" = duration_s: ] && mission_s=$value; done < "config/sim-scenarios/$scenario.yaml"
+fi
 
-log() { echo "[$(date +%T)] $*" | tee -a "$out/commands.log" >&2; }
-topic() { "$bin/lfc-topic" "$@"; }
-rm -f "$out/sim.in" "$out/cmd.in"; mkfifo "$out/sim.in" "$out/cmd.in"
+# --- builtin-only helpers ---------------------------------------------------------------------
+rm -f "$out/sim.in" "$out/cmd.in" "$out/nap"; mkfifo "$out/sim.in" "$out/cmd.in" "$out/nap"
+exec 5<>"$out/nap"  # never written: `read -t` on it is a sleep without a process
+nap() { [[ $1 == -* || $1 == 0 ]] || read -r -t "$1" -u 5 _; true; }
+log() { printf '[%(%T)T] %s\n' -1 "$*" >> "$out/commands.log"; printf '[%(%T)T] %s\n' -1 "$*" >&2; }
+has() {  # has FILE REGEX: a line of FILE matches REGEX
+  local line
+  while IFS= read -r line; do [[ $line =~ $2 ]] && return 0; done < "$1"
+  return 1
+}
+line_of() {  # line_of FILE REGEX: the last matching line
+  local line found=""
+  while IFS= read -r line; do [[ $line =~ $2 ]] && found=$line; done < "$1"
+  printf '%s' "$found"
+}
+epoch() { printf '%s' "$EPOCHREALTIME"; }
+
+# --- processes ---------------------------------------------------------------------------------
 exec 3<>"$out/sim.in"
 # One command session for the whole flight, started first: creating a DDS participant is the slow
 # part in the guest (10-15 s of its one CPU), so one per command stalled the simulator mid-flight.
 # Its stdin is the read end of cmd.in; this script holds the only write end (fd 4, which no other
 # child inherits), so closing fd 4 ends the session.
-topic --config "$out/lfcd.yaml" command rt/lfc/command --ack-timeout 10 --timeout 30 < "$out/cmd.in" 3>&- > "$out/commands.out" 2>&1 &
+"$bin/lfc-topic" --config "$out/lfcd.yaml" command rt/lfc/command --ack-timeout 10 --timeout 30 \
+  < "$out/cmd.in" 3>&- 5>&- > "$out/commands.out" 2>&1 &
 ctl=$!
 exec 4> "$out/cmd.in"
-for _ in $(seq 1 120); do grep -q '^ready' "$out/commands.out" && break; sleep 0.5; done
-"$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- > "$out/sim.log" 2>&1 &
+for _ in $(seq 1 240); do has "$out/commands.out" '^ready' && break; nap 0.5; done
+bus_log=""
+if [ "${LFC_SIL_BUS_LOG:-0}" = 1 ]; then
+  candump -L vcan0 3>&- 4>&- 5>&- > "$out/bus.log" 2>&1 &
+  bus_log=$!
+fi
+# The simulator is the vehicle: on a real one the physics and the flight controller never wait
+# for the companion computer. On the one-CPU guest it therefore runs above lfcd's SCHED_FIFO
+# threads (LFC_SIL_SIM_PRIORITY, default 40; 0 = SCHED_OTHER), else an overloaded lfcd starves
+# the mocap it runs on.
+sim_prio=${LFC_SIL_SIM_PRIORITY:-40}
+sim_sched=(chrt -f "$sim_prio")
+[ "$sim_prio" = 0 ] && sim_sched=()
+"${sim_sched[@]}" "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- 5>&- > "$out/sim.log" 2>&1 &
 sim=$!
 rec=""
 if [ "${LFC_SIL_RECORD:-0}" = 1 ]; then
   # Started before the daemon so its discovery burst is over before arming; a few topics only.
-  topic --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
-    rt/lfc/reference rt/lfc/mode rt/lfc/obstacles 3>&- 4>&- > "$out/record.log" 2>&1 &
+  "$bin/lfc-topic" --config "$out/lfcd.yaml" record --out "$out/flight.mcap" rt/vrpn_mocap/lfc1/pose \
+    rt/lfc/reference rt/lfc/mode rt/lfc/obstacles 3>&- 4>&- 5>&- > "$out/record.log" 2>&1 &
   rec=$!
-  sleep 4
+  nap 4
 fi
-sleep 2
-"$bin/lfcd" --config "$out/lfcd.yaml" 3>&- 4>&- > "$out/lfcd.log" 2>&1 &
+nap 2
+"$bin/lfcd" --config "$out/lfcd.yaml" 3>&- 4>&- 5>&- > "$out/lfcd.log" 2>&1 &
 daemon=$!
 status=0
+
+# --- commands ----------------------------------------------------------------------------------
 request=100
 send() {  # send KIND [OPTIONS]: one command through the session; 0 when its ack says accepted
   request=$((request + 1))
   echo "$* --request-id $request" >&4
-  local deadline=$(( $(date +%s) + 60 ))
-  while [ "$(date +%s)" -lt "$deadline" ]; do
-    if grep -qE "^ack request_id $request: " "$out/commands.out"; then
-      grep -qE "^ack request_id $request: accepted" "$out/commands.out"; return
+  local until=$((SECONDS + 60))
+  while [ $SECONDS -lt $until ]; do
+    if has "$out/commands.out" "^ack request_id $request: "; then
+      has "$out/commands.out" "^ack request_id $request: accepted"; return
     fi
-    grep -q "^error: line $((request - 100)):" "$out/commands.out" && return 1
-    sleep 0.2
+    has "$out/commands.out" "^error: line $((request - 100)):" && return 1
+    nap 0.3
   done
   return 1
 }
-cmd() {  # cmd KIND: sends one command, logs the outcome
-  if send "$@"; then log "$1 accepted"; else log "$1 REFUSED"; status=1; fi
+ack_of() { line_of "$out/commands.out" "^(ack request_id $request|error: line $((request - 100))):"; }
+cmd() {  # cmd KIND [OPTIONS]: a command that must be accepted
+  if send "$@"; then log "$1 accepted"; else log "$1 REFUSED ($(ack_of))"; status=1; fi
+}
+refused() {  # refused KIND [OPTIONS]: a command that must be rejected (its reason is logged)
+  if send "$@"; then log "$* ACCEPTED, expected a rejection"; status=1; else log "$* rejected as expected ($(ack_of))"; fi
 }
 mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition matching REGEX
-  local deadline=$(( $(date +%s) + $2 ))
-  while [ "$(date +%s)" -lt "$deadline" ]; do
-    grep -qE "transition $1" "$out/lfcd.log" && return 0
+  local until=$((SECONDS + $2))
+  while [ $SECONDS -lt $until ]; do
+    has "$out/lfcd.log" "transition $1" && return 0
     kill -0 $daemon 2>/dev/null || return 1
-    sleep 0.5
+    nap 0.5
   done
   return 1
 }
-sleep 6
+
+# --- the flight --------------------------------------------------------------------------------
+nap 6
+armed=0
 for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
-  if send arm; then
-    log "arm accepted"
-    if send takeoff; then
-      log "takeoff accepted"; break
-    fi
-    log "takeoff refused (attempt $attempt)"
-  else
-    log "arm refused (attempt $attempt), retrying"
+  if [ $armed = 0 ]; then
+    if send arm; then log "arm accepted"; armed=1; else log "arm refused (attempt $attempt: $(ack_of))"; fi
   fi
-  sleep 3
+  if [ $armed = 1 ]; then
+    if send takeoff; then log "takeoff accepted"; break; fi
+    log "takeoff refused (attempt $attempt: $(ack_of))"
+    has "$out/lfcd.log" "transition ARMED -> DISARMED" && armed=0
+  fi
+  nap 3
   [ $attempt = 5 ] && status=1
 done
-mode_is "TAKEOFF -> HOLD" 40 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
-sleep 3
-cmd start_trajectory
-if [ -n "${LFC_SIL_FAULT:-}" ]; then
-  sleep "${LFC_SIL_FAULT_AT_S:-10}"
-  log "fault: $LFC_SIL_FAULT"; echo "$LFC_SIL_FAULT" >&3
-fi
-if [ "${LFC_SIL_KILL:-0}" = 1 ]; then
-  sleep 5
-  cmd kill
-  sleep 2
+mode_is "TAKEOFF -> HOLD" 60 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
+nap 3
+if [ "$end" = kill_daemon ]; then
+  nap 2
+  echo "daemon_killed_s=$(epoch)" >> "$out/events.env"
+  kill -KILL $daemon
+  log "lfcd killed (SIGKILL) in HOLD"
+  nap 3
 else
-  mission_s=$(awk '/^duration_s:/ {print $2}' config/sim-scenarios/$scenario.yaml)
-  # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
-  mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $(( ${LFC_SIL_MISSION_S:-$mission_s} + 60 )) || { log "mission never ended"; status=1; }
-  grep -qE "transition (MISSION|HOLD) -> HOLD|MISSION -> HOLD" "$out/lfcd.log" && ! grep -qE "transition [A-Z]* -> (LAND|DISARMED)" "$out/lfcd.log" && cmd land
-  mode_is "[A-Z]* -> DISARMED" 60 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
+  cmd start_trajectory --trajectory "$scenario"
+  mission_start=$SECONDS
+  if [ "${LFC_SIL_NOISE:-0}" = 1 ]; then
+    nap 3
+    log "noise: random extended frames on vcan0 every 50 ms from now on"
+    cangen vcan0 -e -g 50 3>&- 4>&- 5>&- > /dev/null 2>&1 &
+    noise=$!
+    log "noise: NaN mocap for 0.1 s"; echo "mocap_nan 0.1" >&3
+    nap 2
+    log "noise: mocap jumps 0.5 m for 0.1 s"; echo "mocap_jump 0.5 0.1" >&3
+    nap 1
+    refused takeoff --altitude 9
+    refused 77
+    refused start_trajectory --trajectory no_such_trajectory
+    refused arm
+  fi
+  if [ -n "${LFC_SIL_FAULT:-}" ]; then
+    nap $(( ${LFC_SIL_FAULT_AT_S:-10} - (SECONDS - mission_start) ))
+    log "fault: $LFC_SIL_FAULT"; echo "$LFC_SIL_FAULT" >&3
+  fi
+  if [ "$end" = kill ]; then
+    nap $(( ${LFC_SIL_END_AT_S:-5} - (SECONDS - mission_start) ))
+    echo "kill_sent_s=$(epoch)" >> "$out/events.env"
+    cmd kill
+    nap 2
+  else
+    # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
+    mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $((mission_s + 60)) || { log "mission never ended"; status=1; }
+    if has "$out/lfcd.log" "transition MISSION -> HOLD" && ! has "$out/lfcd.log" "transition [A-Z]* -> (LAND|DISARMED)"; then
+      cmd land
+    fi
+    mode_is "[A-Z]* -> DISARMED" 90 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
+  fi
+  [ -n "${noise:-}" ] && kill $noise 2>/dev/null
 fi
-sleep 1
+nap 1
 [ -n "$rec" ] && { kill -INT $rec 2>/dev/null; wait $rec; }
-kill -TERM $daemon; wait $daemon; drc=$?
-log "lfcd exit status $drc"; [ $drc = 0 ] || status=1
+if [ "$end" != kill_daemon ]; then
+  kill -TERM $daemon; wait $daemon; drc=$?
+  log "lfcd exit status $drc"; [ $drc = 0 ] || status=1
+fi
 kill -TERM $sim; wait $sim
+[ -n "$bus_log" ] && { kill -INT $bus_log; wait $bus_log; }
 exec 4>&-; wait $ctl
 cat "$out/commands.out" >> "$out/commands.log"
-exec 3>&-
+exec 3>&- 5>&-
 exit $status

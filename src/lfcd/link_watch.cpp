@@ -1,0 +1,51 @@
+#include "lfc/lfcd/link_watch.hpp"
+
+#include <cstdio>
+
+namespace lfc::lfcd {
+
+namespace {
+std::string format(const char* fmt, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+}  // namespace
+
+void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHealth& bus,
+                       std::vector<LinkEvent>& events) {
+  const std::int64_t age_ns = mocap.seq == 0 ? -1 : now_ns - mocap.receive_ns;
+  const Link m = (age_ns >= 0 && age_ns <= mocap_lost_ns_) ? Link::kUp : Link::kDown;
+  if (m != mocap_ && !(mocap_ == Link::kUnknown && m == Link::kDown && mocap.seq == 0)) {
+    if (m == Link::kUp) {
+      events.push_back({false, mocap_ == Link::kDown
+                                   ? format("mocap back at %.0f Hz after %.1f s without", mocap.rate_hz,
+                                            static_cast<double>(now_ns - mocap_down_since_ns_) * 1e-9)
+                                   : format("mocap receiving at %.0f Hz", mocap.rate_hz)});
+    } else {
+      mocap_down_since_ns_ = mocap.receive_ns;
+      events.push_back({true, format("mocap lost: no sample for %.0f ms", static_cast<double>(age_ns) * 1e-6)});
+    }
+    mocap_ = m;
+  }
+  if (bus.stamp_ns == 0) return;
+  const Link fc = bus.attitude_online ? Link::kUp : Link::kDown;
+  if (fc != fc_) {
+    events.push_back({fc == Link::kDown,
+                      fc == Link::kUp ? std::string("CAN: flight controller online")
+                                      : format("CAN: flight controller offline (ahrs.Solution %.0f ms old)",
+                                               bus.ahrs_stamp_ns == 0 ? -1.0 : static_cast<double>(bus.ahrs_age_ns) * 1e-6)});
+    fc_ = fc;
+  }
+  const Link escs = bus.escs_online ? Link::kUp : Link::kDown;
+  if (escs != escs_) {
+    std::size_t online = 0;
+    for (std::size_t i = 0; i < bus.esc_count && i < bus.escs.size(); ++i) online += bus.escs[i].online ? 1 : 0;
+    events.push_back({escs == Link::kDown, format(escs == Link::kUp ? "CAN: ESCs online (%.0f of %.0f)"
+                                                                    : "CAN: ESCs offline (%.0f of %.0f reporting)",
+                                                  static_cast<double>(online), static_cast<double>(bus.esc_count))});
+    escs_ = escs;
+  }
+}
+
+}  // namespace lfc::lfcd

@@ -1,0 +1,85 @@
+// LinkWatch words each link change once: mocap lost and back (with the gap), the flight
+// controller and the ESCs offline and online; nothing while nothing changes, and no "lost"
+// before the first sample ever arrived.
+#include "lfc/lfcd/link_watch.hpp"
+
+#include <gtest/gtest.h>
+
+namespace lfc::lfcd {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+MocapState sample(std::int64_t at_ns, double rate_hz) {
+  MocapState m;
+  m.seq = 1;
+  m.receive_ns = at_ns;
+  m.rate_hz = rate_hz;
+  return m;
+}
+
+BusHealth bus(bool fc, bool escs, std::uint8_t esc_online) {
+  BusHealth b;
+  b.stamp_ns = 1;
+  b.attitude_online = fc;
+  b.escs_online = escs;
+  b.esc_count = 4;
+  for (std::uint8_t i = 0; i < esc_online; ++i) b.escs[i].online = true;
+  b.ahrs_stamp_ns = 1;
+  b.ahrs_age_ns = 2500 * kMs;
+  return b;
+}
+
+TEST(LinkWatch, MocapLostAndBackAreReportedOnceWithTheGap) {
+  LinkWatch w(500 * kMs);
+  std::vector<LinkEvent> ev;
+  w.update(100 * kMs, MocapState{}, BusHealth{}, ev);
+  EXPECT_TRUE(ev.empty()) << "nothing received yet is not a loss";
+  w.update(1000 * kMs, sample(995 * kMs, 50), BusHealth{}, ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_FALSE(ev[0].warning);
+  EXPECT_EQ(ev[0].text, "mocap receiving at 50 Hz");
+  w.update(1100 * kMs, sample(1095 * kMs, 50), BusHealth{}, ev);
+  EXPECT_EQ(ev.size(), 1u) << "no change, no event";
+  w.update(1700 * kMs, sample(1100 * kMs, 50), BusHealth{}, ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_TRUE(ev[1].warning);
+  EXPECT_EQ(ev[1].text, "mocap lost: no sample for 600 ms");
+  w.update(4100 * kMs, sample(4100 * kMs, 48), BusHealth{}, ev);
+  ASSERT_EQ(ev.size(), 3u);
+  EXPECT_FALSE(ev[2].warning);
+  EXPECT_EQ(ev[2].text, "mocap back at 48 Hz after 3.0 s without");
+}
+
+TEST(LinkWatch, FlightControllerAndEscsOfflineAndOnline) {
+  LinkWatch w(500 * kMs);
+  std::vector<LinkEvent> ev;
+  w.update(0, MocapState{}, bus(true, true, 4), ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].text, "CAN: flight controller online");
+  EXPECT_EQ(ev[1].text, "CAN: ESCs online (4 of 4)");
+  ev.clear();
+  w.update(0, MocapState{}, bus(false, false, 3), ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_TRUE(ev[0].warning);
+  EXPECT_EQ(ev[0].text, "CAN: flight controller offline (ahrs.Solution 2500 ms old)");
+  EXPECT_TRUE(ev[1].warning);
+  EXPECT_EQ(ev[1].text, "CAN: ESCs offline (3 of 4 reporting)");
+  ev.clear();
+  w.update(0, MocapState{}, bus(false, false, 0), ev);
+  EXPECT_TRUE(ev.empty());
+  w.update(0, MocapState{}, bus(true, true, 4), ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_FALSE(ev[0].warning);
+  EXPECT_FALSE(ev[1].warning);
+}
+
+TEST(LinkWatch, CanLinksStayUnknownUntilTheCanThreadRan) {
+  LinkWatch w(500 * kMs);
+  std::vector<LinkEvent> ev;
+  w.update(0, MocapState{}, BusHealth{}, ev);
+  EXPECT_TRUE(ev.empty());
+}
+
+}  // namespace
+}  // namespace lfc::lfcd
