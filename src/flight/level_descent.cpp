@@ -17,6 +17,8 @@ LevelDescent::LevelDescent(const Config& config) : cfg_(config) {
   require(std::isfinite(cfg_.mass_kg) && cfg_.mass_kg > 0.0, "mass_kg", "must be > 0");
   require(std::isfinite(cfg_.descent_speed_mps) && cfg_.descent_speed_mps > 0.0, "descent_speed_mps", "must be > 0");
   require(std::isfinite(cfg_.speed_gain_per_s) && cfg_.speed_gain_per_s > 0.0, "speed_gain_per_s", "must be > 0");
+  require(std::isfinite(cfg_.linear_drag_N_per_mps) && cfg_.linear_drag_N_per_mps >= 0.0, "linear_drag_N_per_mps",
+          "must be >= 0");
   require(cfg_.min_thrust_ratio > 0.0 && cfg_.min_thrust_ratio < 1.0, "min_thrust_ratio", "must be in (0, 1)");
   require(cfg_.max_thrust_ratio > 1.0 && cfg_.max_thrust_ratio < 2.0, "max_thrust_ratio", "must be in (1, 2)");
 }
@@ -32,10 +34,13 @@ double LevelDescent::step(double dt_s) noexcept {
   if (!std::isfinite(dt_s) || dt_s < 0.0) dt_s = 0.0;
   dt_s = std::min(dt_s, 0.1);
   const double accel_cmd = cfg_.speed_gain_per_s * (-cfg_.descent_speed_mps - vel_z_est_W_mps_);
-  const double thrust = std::clamp(hover_thrust_N_ + cfg_.mass_kg * accel_cmd,
+  // Air drag (-k v) pushes back against the sink: thrust it away, and model it in the estimate,
+  // else the estimate sinks at the target while the vehicle slows down.
+  const double drag_N = -cfg_.linear_drag_N_per_mps * vel_z_est_W_mps_;
+  const double thrust = std::clamp(hover_thrust_N_ + cfg_.mass_kg * accel_cmd - drag_N,
                                    cfg_.min_thrust_ratio * hover_thrust_N_,
                                    cfg_.max_thrust_ratio * hover_thrust_N_);
-  vel_z_est_W_mps_ += (thrust - hover_thrust_N_) / cfg_.mass_kg * dt_s;
+  vel_z_est_W_mps_ += (thrust - hover_thrust_N_ + drag_N) / cfg_.mass_kg * dt_s;
   return thrust;
 }
 

@@ -56,6 +56,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   const Section flight_section = root.has("flight") ? root.section("flight") : Section::load_string("{}", root.file());
   c.flight = flight_config_from_section(flight_section);
   c.descent = descent_config_from_section(flight_section, c.vehicle.mass_kg);
+  c.descent.linear_drag_N_per_mps = c.vehicle.linear_drag_N_per_mps;
   c.can = root.has("can") ? can_config_from_section(root.section("can")) : CanConfig{};
   c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
   if (root.has("reference")) {

@@ -29,6 +29,28 @@ TEST(LevelDescent, TouchdownBelowHalfMetrePerSecond) {
   EXPECT_NEAR(vz, -c.descent_speed_mps, 0.02);
 }
 
+// GIVEN a vertical point mass with air drag (the vehicle's k) and the same k in the model
+// WHEN it descends blind from 1.2 m
+// THEN the real sink rate holds the target (it does not decay under drag), so the vehicle is on
+// the ground by the model's time-to-ground (1.2 m / 0.3 m/s = 4 s, plus the 0.5 s to get going).
+TEST(LevelDescent, DragInTheModelKeepsTheRealSinkRateOnTarget) {
+  LevelDescent::Config c;
+  c.linear_drag_N_per_mps = 0.03;
+  LevelDescent d(c);
+  const double hover_N = c.mass_kg * 9.81;
+  d.start(0.0, hover_N);
+  double z = 1.2, vz = 0.0, t = 0.0;
+  const double dt = 0.0025;
+  for (; t < 4.5 && z > 0.0; t += dt) {
+    const double thrust = d.step(dt);
+    vz += ((thrust - c.linear_drag_N_per_mps * vz) / c.mass_kg - 9.81) * dt;
+    z += vz * dt;
+  }
+  EXPECT_LE(z, 0.0) << "still " << z << " m up after " << t << " s";
+  EXPECT_NEAR(vz, -c.descent_speed_mps, 0.02);
+  EXPECT_NEAR(d.estimated_vel_z_W_mps(), vz, 0.01);
+}
+
 TEST(LevelDescent, ThrustStaysWithinTheRatioBand) {
   LevelDescent::Config c;
   LevelDescent d(c);

@@ -14,13 +14,19 @@ add_test(NAME lfcd.systemd_verify
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd.sh ${PROJECT_SOURCE_DIR}/systemd ${lfcd_exe})
 set_tests_properties(lfcd.systemd_verify PROPERTIES LABELS unit TIMEOUT 60)
 
-# End to end. The SIL flights (e2e/check_flight.sh BIN_DIR OUT_DIR normal|mocap_cut, run inside
-# scripts/vcan-run: lfcd and lfc-sim over DDS and vcan0; asserts take-off, the arc past the
-# obstacle without collision, landing to DISARMED, touchdown < 0.5 m/s, no heap allocation in the
-# RT loops) are not registered: in the one-CPU user-mode-Linux guest they have not yet passed
-# (the command tool's DDS start-up there takes 10-15 s and the simulator stalls for over a
-# second while it runs), and a failing vcan test turns the whole CI run red. Run them by hand:
-#   scripts/vcan-run --timeout 900 -- tests/lfcd/e2e/check_flight.sh build/<dir>/bin /tmp/e2e normal
+# End to end (label vcan: run inside scripts/vcan-run, natively or in the user-mode-Linux guest):
+# SIL flights of lfcd and lfc-sim as two processes over DDS and vcan0, one per failure case, each
+# judged by e2e/check_flight.sh (see its header for what each asserts). Serial: they share vcan0
+# and the DDS domain.
+if(TARGET lfcd AND "sim" IN_LIST LFC_COMPONENTS AND TARGET lfc-topic AND TARGET lfc-can)  # lfc-sim: tests/sim comes later
+  foreach(kind normal mocap_cut esc_lost kill daemon_killed sim_restart)
+    add_test(NAME lfcd.e2e.flight.${kind}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/check_flight.sh $<TARGET_FILE_DIR:lfcd>
+              ${CMAKE_CURRENT_BINARY_DIR}/e2e-${kind} ${kind})
+    set_tests_properties(lfcd.e2e.flight.${kind} PROPERTIES LABELS vcan TIMEOUT 420 RUN_SERIAL TRUE)
+  endforeach()
+endif()
+
 if(TARGET lfcd)
   add_test(NAME lfcd.e2e.bad_config_exit_status
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/check_bad_config.sh $<TARGET_FILE:lfcd>)

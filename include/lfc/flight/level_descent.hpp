@@ -2,9 +2,11 @@
 // lfc::flight::LevelDescent: the thrust for a blind, level descent when mocap is gone.
 //
 // Without position feedback the vehicle keeps its attitude level and descends on the last
-// hover-thrust estimate. Thrust alone sets the vertical acceleration, so the descent speed is
-// dead-reckoned from the commanded thrust: a_z = (T - T_hover) / m, starting from the last
-// known vertical velocity, and T steers that estimate to -descent_speed_mps. When the hover
+// hover-thrust estimate. Thrust and air drag set the vertical acceleration, so the descent speed
+// is dead-reckoned from the commanded thrust: a_z = (T - T_hover - k v_z) / m (k: the vehicle's
+// linear drag), starting from the last known vertical velocity, and T steers that estimate to
+// -descent_speed_mps. Without the drag term the estimate would sink at the target while the
+// vehicle slowed down, and the time-to-ground estimate would stop the motors in the air. When the hover
 // estimate is right the real vehicle follows the estimate; the thrust stays within
 // [min_thrust_ratio, max_thrust_ratio] of the hover estimate whatever happens.
 //
@@ -21,6 +23,7 @@ class LevelDescent {
     double speed_gain_per_s = 2.0;   ///< first-order convergence of the sink rate
     double min_thrust_ratio = 0.8;   ///< of the hover estimate
     double max_thrust_ratio = 1.1;
+    double linear_drag_N_per_mps = 0.0;  ///< the vehicle's translational drag k (force -k v)
   };
 
   explicit LevelDescent(const Config& config);

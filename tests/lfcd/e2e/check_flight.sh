@@ -15,6 +15,8 @@
 #                  command, no non-zero command on vcan0 after 20 ms (candump -L, kernel stamps)
 #   daemon_killed  SIGKILL to lfcd in HOLD: every simulated ESC reports 0 % power within its
 #                  200 ms command timeout plus one 100 ms esc.Status period and 100 ms of slack
+#   sim_restart    lfc-sim killed on the ground and started again: lfcd stays up, reports mocap
+#                  and the flight controller lost and back, refuses to arm meanwhile, then flies
 set -uo pipefail
 bin=$1 out=$2 kind=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,6 +28,7 @@ case "$kind" in
   esc_lost) LFC_SIL_FAULT="silent_node 20" LFC_SIL_FAULT_AT_S=8 "$here/sil-flight.sh" "$bin" "$out" ;;
   kill) LFC_SIL_END=kill LFC_SIL_BUS_LOG=1 "$here/sil-flight.sh" "$bin" "$out" ;;
   daemon_killed) LFC_SIL_END=kill_daemon LFC_SIL_BUS_LOG=1 "$here/sil-flight.sh" "$bin" "$out" ;;
+  sim_restart) LFC_SIL_END=sim_restart "$here/sil-flight.sh" "$bin" "$out" ;;
   *) echo "unknown kind $kind" >&2; exit 2 ;;
 esac
 rc=$?
@@ -56,6 +59,7 @@ log_epoch() { date -d "$(date +%F) $1" +%s.%N; }
 case "$kind" in
   normal)
     landing_checks
+    check "zero deadline misses at the configured rates ($(jq .deadline_misses $d))" "[ \"\$(jq .deadline_misses $d)\" = 0 ]"
     check "mission flown" "[ \"\$(jq .mission.flown $d)\" = true ]"
     # Past the obstacle at (-1.425, -0.02) m: airborne (column on_ground = 0) south of its 0.75 m
     # detection zone, y < -0.77 m (the arc ends at y = -0.98 m).
@@ -68,6 +72,14 @@ case "$kind" in
     check "unknown command kind rejected with its reason" "grep -q 'rejected: unknown command kind 77' $out/commands.out"
     check "unknown trajectory rejected with its reason" "grep -q \"rejected: unknown trajectory 'no_such_trajectory'\" $out/commands.out"
     check "arm while flying rejected with its reason" "grep -q 'rejected: only allowed when DISARMED' $out/commands.out"
+    ;;
+  sim_restart)
+    landing_checks
+    check "mocap loss reported" "grep -q 'mocap lost: no sample for' $out/lfcd.log"
+    check "flight controller loss reported" "grep -q 'CAN: flight controller offline' $out/lfcd.log"
+    check "arming refused while the vehicle was gone" "grep -q 'arm rejected as expected' $out/commands.log"
+    check "recovery reported" "grep -q 'mocap back at' $out/lfcd.log"
+    check "flew after the simulator came back" "grep -q 'takeoff complete: HOLD' $out/commands.log"
     ;;
   mocap_cut)
     landing_checks

@@ -10,7 +10,9 @@
 #   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (50, see below)
 #   LFC_SIL_FAULT       a lfc-sim stdin fault command sent LFC_SIL_FAULT_AT_S (10) s into the mission
 #   LFC_SIL_END         land (the mission, then land) | kill (a kill command LFC_SIL_END_AT_S (5) s
-#                       into the mission) | kill_daemon (SIGKILL to lfcd in HOLD)
+#                       into the mission) | kill_daemon (SIGKILL to lfcd in HOLD) | sim_restart
+#                       (SIGKILL to lfc-sim before arming, restarted 'til lfcd reports it back;
+#                       then take off, hold, land)
 #   LFC_SIL_NOISE=1     during the mission: random extended frames from cangen on vcan0, a burst of
 #                       NaN mocap and a mocap jump, and out-of-range / not-allowed commands
 #   LFC_SIL_BUS_LOG=1   candump -L vcan0 into OUT_DIR/bus.log for the whole flight
@@ -108,8 +110,11 @@ fi
 sim_prio=${LFC_SIL_SIM_PRIORITY:-40}
 sim_sched=(chrt -f "$sim_prio")
 [ "$sim_prio" = 0 ] && sim_sched=()
-"${sim_sched[@]}" "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- 5>&- > "$out/sim.log" 2>&1 &
-sim=$!
+start_sim() {
+  "${sim_sched[@]}" "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- 5>&- >> "$out/sim.log" 2>&1 &
+  sim=$!
+}
+start_sim
 rec=""
 if [ "${LFC_SIL_RECORD:-0}" = 1 ]; then
   # Started before the daemon so its discovery burst is over before arming; a few topics only.
@@ -155,8 +160,32 @@ mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition match
   return 1
 }
 
+wait_log() {  # wait_log REGEX TIMEOUT_S: waits until lfcd logs a line matching REGEX
+  local until=$((SECONDS + $2))
+  while [ $SECONDS -lt $until ]; do has "$out/lfcd.log" "$1" && return 0; nap 0.5; done
+  return 1
+}
+
 # --- the flight --------------------------------------------------------------------------------
 nap 6
+if [ "$end" = sim_restart ]; then
+  # The vehicle side disappears on the ground and comes back: lfcd stays up, reports both, refuses
+  # to arm meanwhile, and flies once it is back.
+  wait_log "mocap receiving" 60 && wait_log "CAN: flight controller online" 30 || { log "links never came up"; status=1; }
+  echo "sim_killed_s=$(epoch)" >> "$out/events.env"
+  kill -KILL $sim; wait $sim 2>/dev/null
+  log "lfc-sim killed (SIGKILL)"
+  wait_log "mocap lost" 30 && log "lfcd reported: $(line_of "$out/lfcd.log" "mocap lost")" || { log "mocap loss not reported"; status=1; }
+  wait_log "CAN: flight controller offline" 30 && log "lfcd reported: $(line_of "$out/lfcd.log" "flight controller offline")" ||
+    { log "FC loss not reported"; status=1; }
+  refused arm
+  kill -0 $daemon 2>/dev/null && log "lfcd still running" || { log "lfcd died"; status=1; }
+  start_sim
+  log "lfc-sim restarted"
+  wait_log "mocap back" 60 && log "lfcd reported: $(line_of "$out/lfcd.log" "mocap back")" || { log "mocap recovery not reported"; status=1; }
+  wait_log "CAN: flight controller online.*" 30 || status=1
+  nap 3
+fi
 armed=0
 for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and CAN nodes settle
   if [ $armed = 0 ]; then
@@ -172,7 +201,10 @@ for attempt in 1 2 3 4 5; do  # the first seconds after start-up: mocap rate and
 done
 mode_is "TAKEOFF -> HOLD" 60 && log "takeoff complete: HOLD" || { log "no HOLD after takeoff"; status=1; }
 nap 3
-if [ "$end" = kill_daemon ]; then
+if [ "$end" = sim_restart ]; then
+  cmd land
+  mode_is "[A-Z]* -> DISARMED" 90 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
+elif [ "$end" = kill_daemon ]; then
   nap 2
   echo "daemon_killed_s=$(epoch)" >> "$out/events.env"
   kill -KILL $daemon
@@ -206,7 +238,7 @@ else
     nap 2
   else
     # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
-    mode_is "(MISSION -> HOLD|-> LAND|-> DISARMED)" $((mission_s + 60)) || { log "mission never ended"; status=1; }
+    mode_is "(MISSION -> HOLD|[A-Z]+ -> (LAND|DISARMED))" $((mission_s + 60)) || { log "mission never ended"; status=1; }
     if has "$out/lfcd.log" "transition MISSION -> HOLD" && ! has "$out/lfcd.log" "transition [A-Z]* -> (LAND|DISARMED)"; then
       cmd land
     fi
