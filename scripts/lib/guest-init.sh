@@ -3,6 +3,8 @@
 # host's (hostfs); this script mounts what the kernel does not, loads the CAN modules, brings up
 # lo, vcan0 and vcan1, runs the job, writes its exit status next to it, and powers off.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+# Tests that scale their load to the guest (tests/lfcd/e2e/sil-flight.sh) look for this.
+export LFC_VCAN_GUEST=1
 exec 2>&1
 job="$LFC_GUEST_JOB"
 fail() { echo "$*" > "$job/setup-failed"; echo "guest-init: $*"; poweroff -f; }

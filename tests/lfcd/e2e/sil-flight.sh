@@ -7,7 +7,7 @@
 # Environment:
 #   LFC_SIL_SCENARIO    config/sim-scenarios name flown by both processes (experiment_arc)
 #   LFC_SIL_MISSION_S   mission duration (default the scenario's)
-#   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (50, see below)
+#   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (100; 50 in the guest)
 #   LFC_SIL_FAULT       a lfc-sim stdin fault command sent LFC_SIL_FAULT_AT_S (10) s into the mission
 #   LFC_SIL_END         land (the mission, then land) | kill (a kill command LFC_SIL_END_AT_S (5) s
 #                       into the mission) | kill_daemon (SIGKILL to lfcd in HOLD) | sim_restart
@@ -24,9 +24,9 @@
 #
 # The one-CPU user-mode-Linux guest: every system call, clock read included, costs 70-250 us
 # there and starting a process takes a second of its CPU, so (1) this script waits with bash
-# builtins only (no grep/sleep/date processes in its polling loops), (2) mocap runs at
-# LFC_SIL_MOCAP_HZ = 50 with the daemon's loop periods, deadlines (0.8 period) and event
-# timeouts scaled to it, (3) ahrs.Solution runs at 25 Hz, telemetry at 2 Hz, the CAN keep-alive
+# builtins only (no grep/sleep/date processes in its polling loops), and in the guest only
+# (LFC_VCAN_GUEST=1): (2) mocap runs at LFC_SIL_MOCAP_HZ = 50 with the daemon's loop periods,
+# deadlines (0.8 period) and event timeouts scaled to it, (3) ahrs.Solution runs at 25 Hz, telemetry at 2 Hz, the CAN keep-alive
 # at 50 ms, (4) the arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap
 # reader samples up to 300 ms old, ahrs.Solution up to LFC_SIL_AHRS_TIMEOUT_MS (1500) old, the
 # mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1500), the deadline-miss
@@ -40,31 +40,39 @@ mkdir -p "$out"
 cd "$root"
 scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 end=${LFC_SIL_END:-land}
-hz=${LFC_SIL_MOCAP_HZ:-50}
+# In the guest (scripts/vcan-run exports LFC_VCAN_GUEST=1) the guest settings below apply;
+# natively (a kernel with vcan) the shipped configuration flies as it is, at 100 Hz mocap.
+guest=${LFC_VCAN_GUEST:-0}
+hz=${LFC_SIL_MOCAP_HZ:-$([ "$guest" = 1 ] && echo 50 || echo 100)}
 period_us=$((1000000 / hz))
-sed -e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#" \
-    -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #" \
-    -e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${LFC_SIL_MIN_RATE_HZ:-20} #" \
-    -e "s#^  rate_hz: 10  #  rate_hz: 2   #" \
-    -e "s#^    period_us: 10000\b#    period_us: $period_us#" \
-    -e "s#^    deadline_us: 8000\b#    deadline_us: $((period_us * 8 / 10))#" \
-    -e "s#^    event_timeout_us: 20000\b#    event_timeout_us: $((period_us * 2))#" \
-    -e "s#^    event_timeout_us: 30000\b#    event_timeout_us: $((period_us * 3))#" \
-    -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 50000#" \
-    -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #" \
-    -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #" \
-    -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #" \
-    -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #" \
-    -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1500} #" \
-    -e "s@^mission: experiment_arc\$@mission: $scenario@" \
-    ${LFC_SIL_MISSION_S:+-e "s@^mission: $scenario\$@mission: $scenario\nmission_duration_s: $LFC_SIL_MISSION_S@"} \
-    config/lfcd.yaml > "$out/lfcd.yaml"
+lfcd_edits=(-e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#"
+            -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #"
+            -e "s#^    period_us: 10000\b#    period_us: $period_us#"
+            -e "s#^    deadline_us: 8000\b#    deadline_us: $((period_us * 8 / 10))#"
+            -e "s#^    event_timeout_us: 20000\b#    event_timeout_us: $((period_us * 2))#"
+            -e "s#^    event_timeout_us: 30000\b#    event_timeout_us: $((period_us * 3))#"
+            -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 20000#"
+            -e "s@^mission: experiment_arc\$@mission: $scenario@")
+[ -n "${LFC_SIL_MISSION_S:-}" ] &&
+  lfcd_edits+=(-e "s@^mission: $scenario\$@mission: $scenario\nmission_duration_s: $LFC_SIL_MISSION_S@")
+sim_edits=(-e "s#^scenario: experiment_arc\$#scenario: $scenario#" -e "s#^  rate_hz: 100 #  rate_hz: $hz #"
+           -e "s#^io_rate_hz: 100 #io_rate_hz: $hz #")
+if [ "$guest" = 1 ]; then
+  lfcd_edits+=(-e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${LFC_SIL_MIN_RATE_HZ:-20} #"
+               -e "s#^  rate_hz: 10  #  rate_hz: 2   #"
+               -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 50000#"
+               -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #"
+               -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #"
+               -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #"
+               -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #"
+               -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1500} #")
+  sim_edits+=(-e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #')
+fi
+sed "${lfcd_edits[@]}" config/lfcd.yaml > "$out/lfcd.yaml"
+sed "${sim_edits[@]}" config/sim.yaml > "$out/sim.yaml"
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
   sed -i -E "s/^    priority: [0-9]+/    priority: $LFC_SIL_RT_PRIORITY/" "$out/lfcd.yaml"
 fi
-sed -e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #' -e "s#^scenario: experiment_arc\$#scenario: $scenario#" \
-    -e "s#^  rate_hz: 100 #  rate_hz: $hz #" -e "s#^io_rate_hz: 100 #io_rate_hz: $hz #" \
-    config/sim.yaml > "$out/sim.yaml"
 mission_s=${LFC_SIL_MISSION_S:-}
 if [ -z "$mission_s" ]; then
   while read -r key value _; do [ "$key" = duration_s: ] && mission_s=$value; done < "config/sim-scenarios/$scenario.yaml"
