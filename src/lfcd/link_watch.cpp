@@ -32,9 +32,10 @@ void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHe
   const Link fc = bus.attitude_online ? Link::kUp : Link::kDown;
   if (fc != fc_) {
     events.push_back({fc == Link::kDown,
-                      fc == Link::kUp ? std::string("CAN: flight controller online")
-                                      : format("CAN: flight controller offline (ahrs.Solution %.0f ms old)",
-                                               bus.ahrs_stamp_ns == 0 ? -1.0 : static_cast<double>(bus.ahrs_age_ns) * 1e-6)});
+                      fc == Link::kUp        ? std::string("CAN: flight controller online")
+                      : bus.ahrs_stamp_ns == 0 ? std::string("CAN: flight controller offline (no ahrs.Solution yet)")
+                                               : format("CAN: flight controller offline (ahrs.Solution %.0f ms old)",
+                                                        static_cast<double>(bus.ahrs_age_ns) * 1e-6)});
     fc_ = fc;
   }
   const Link escs = bus.escs_online ? Link::kUp : Link::kDown;

@@ -95,7 +95,14 @@ void write_stats(const std::string& path, const std::vector<const rt::ThreadMoni
 constexpr const char* kUsage =
     "usage: lfcd [--config config/lfcd.yaml] [--can-backend socketcan|memory] [--stage-stamps FILE]";
 
+// Stack of the threads lfcd does not size itself (Fast DDS's, spdlog's): all memory is locked, so
+// glibc's 8 MiB default would be resident for each of them.
+constexpr std::size_t kLibraryThreadStackBytes = 1024 * 1024;
+
 int run(int argc, char** argv) {
+  if (!rt::set_default_thread_stack(kLibraryThreadStackBytes)) {
+    std::fprintf(stderr, "lfcd: warning: library threads keep glibc's default stack size\n");
+  }
   std::string config_path = "config/lfcd.yaml";
   std::optional<CanBackend> backend_override;
   std::optional<std::string> stage_stamps_override;

@@ -100,6 +100,14 @@ RtPrivilegeReport rt_privilege_report() {
   return st.report;
 }
 
+bool set_default_thread_stack(std::size_t bytes) {
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return false;
+  const bool ok = pthread_attr_setstacksize(&attr, bytes) == 0 && pthread_setattr_default_np(&attr) == 0;
+  pthread_attr_destroy(&attr);
+  return ok;
+}
+
 bool lock_process_memory() {
   auto& st = privileges();
   {

@@ -74,6 +74,16 @@ TEST(LinkWatch, FlightControllerAndEscsOfflineAndOnline) {
   EXPECT_FALSE(ev[1].warning);
 }
 
+TEST(LinkWatch, FlightControllerNeverHeardFromSaysSo) {
+  LinkWatch w(500 * kMs);
+  std::vector<LinkEvent> ev;
+  BusHealth b = bus(false, true, 4);
+  b.ahrs_stamp_ns = 0;
+  w.update(0, MocapState{}, b, ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].text, "CAN: flight controller offline (no ahrs.Solution yet)");
+}
+
 TEST(LinkWatch, CanLinksStayUnknownUntilTheCanThreadRan) {
   LinkWatch w(500 * kMs);
   std::vector<LinkEvent> ev;

@@ -334,3 +334,25 @@ TEST(RtThread, UnavailableCpuStartsAnywayWithAWarning) {
   ASSERT_FALSE(report.warnings.empty());
   EXPECT_NE(report.warnings.back().find("CPU affinity {1023}"), std::string::npos) << report.warnings.back();
 }
+
+// Threads created without an explicit stack size (a library's) get the default set at start-up,
+// not glibc's 8 MiB that mlockall would make resident.
+TEST(RtThread, DefaultStackOfLibraryThreadsIsTheOneSet) {
+  auto stack_of_new_thread = [] {
+    std::size_t size = 0;
+    std::thread t([&size] {
+      pthread_attr_t attr;
+      ASSERT_EQ(pthread_getattr_np(pthread_self(), &attr), 0);
+      ASSERT_EQ(pthread_attr_getstacksize(&attr, &size), 0);
+      pthread_attr_destroy(&attr);
+    });
+    t.join();
+    return size;
+  };
+  const std::size_t before = stack_of_new_thread();
+  ASSERT_TRUE(lfc::rt::set_default_thread_stack(256 * 1024));
+  EXPECT_EQ(stack_of_new_thread(), 256u * 1024u);
+  EXPECT_FALSE(lfc::rt::set_default_thread_stack(1)) << "below PTHREAD_STACK_MIN is refused";
+  EXPECT_EQ(stack_of_new_thread(), 256u * 1024u) << "a refused size changes nothing";
+  ASSERT_TRUE(lfc::rt::set_default_thread_stack(before));
+}

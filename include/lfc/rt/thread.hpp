@@ -107,6 +107,13 @@ RtPrivilegeReport rt_privilege_report();
 /// On failure logs the one warning naming CAP_IPC_LOCK / RLIMIT_MEMLOCK. Not RT-safe.
 bool lock_process_memory();
 
+/// Sets the stack size of every thread created afterwards without an explicit one (the DDS
+/// library's, the logger's). glibc's default is RLIMIT_STACK (8 MiB), and mlockall makes each
+/// such stack resident: twenty library threads would hold 160 MiB of RAM. Call at start-up,
+/// before any thread exists. Returns false (and changes nothing) when the size is refused. Not
+/// RT-safe.
+bool set_default_thread_stack(std::size_t bytes);
+
 class RtThread {
  public:
   /// `wake` is required in event mode (must outlive the thread) and ignored in periodic mode.
