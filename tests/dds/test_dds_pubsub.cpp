@@ -183,7 +183,15 @@ struct CommandLink : ::testing::Test {
   Writer<lfc_msgs::msg::CommandPubSubType> w{client, topics.command, QosClass::Command};
   Reader<lfc_msgs::msg::CommandAckPubSubType> acks{client, topics.command_ack, QosClass::Command};
 
-  void SetUp() override { ASSERT_TRUE(w.wait_for_readers(1, 5000)); }
+  // Both directions matched before the first write: an ack written while the client's reader is
+  // still being discovered is lost (volatile durability), which made a loaded CI run fail.
+  void SetUp() override {
+    ASSERT_TRUE(w.wait_for_readers(1, 5000));
+    for (int i = 0; i < 1000 && acks.status().matched.load() == 0; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_EQ(acks.status().matched.load(), 1) << "the client's ack reader matched the daemon's ack writer";
+  }
   static lfc_msgs::msg::Command command(std::uint32_t id, std::uint8_t kind) {
     lfc_msgs::msg::Command c;
     c.request_id(id);
