@@ -350,9 +350,9 @@ TEST(RtThread, DefaultStackOfLibraryThreadsIsTheOneSet) {
     return size;
   };
   const std::size_t before = stack_of_new_thread();
-  ASSERT_TRUE(lfc::rt::set_default_thread_stack(256 * 1024));
-  EXPECT_EQ(stack_of_new_thread(), 256u * 1024u);
+  ASSERT_TRUE(lfc::rt::set_default_thread_stack(1024 * 1024));
+  EXPECT_EQ(stack_of_new_thread(), 1024u * 1024u);
   EXPECT_FALSE(lfc::rt::set_default_thread_stack(1)) << "below PTHREAD_STACK_MIN is refused";
-  EXPECT_EQ(stack_of_new_thread(), 256u * 1024u) << "a refused size changes nothing";
+  EXPECT_EQ(stack_of_new_thread(), 1024u * 1024u) << "a refused size changes nothing";
   ASSERT_TRUE(lfc::rt::set_default_thread_stack(before));
 }
