@@ -512,33 +512,39 @@ int pub_command(Context& c, Args& a, const std::string& topic, const std::string
   return channel.send(r, ack_timeout);
 }
 
-/// Next line of stdin (without the newline) into `line`; false at end of input or once a signal
-/// asked to stop (checked every 200 ms, so Ctrl-C ends a session waiting for input).
-bool read_line_unless_stopped(std::string& line) {
-  static std::string pending;
-  while (true) {
-    if (const auto nl = pending.find('\n'); nl != std::string::npos) {
-      line = pending.substr(0, nl);
-      pending.erase(0, nl + 1);
-      return true;
+/// Lines of stdin, read without blocking past a stop request: a poll every 200 ms checks
+/// g_stop, so Ctrl-C ends a session that is waiting for input.
+class StdinLines {
+ public:
+  /// The next line (without its newline) into `line`; false at end of input or once stopped.
+  bool next(std::string& line) {
+    while (true) {
+      if (const auto nl = pending_.find('\n'); nl != std::string::npos) {
+        line = pending_.substr(0, nl);
+        pending_.erase(0, nl + 1);
+        return true;
+      }
+      if (g_stop) return false;
+      pollfd pfd{STDIN_FILENO, POLLIN, 0};
+      const int ready = ::poll(&pfd, 1, 200);
+      if (ready < 0 && errno != EINTR) return false;
+      if (ready <= 0) continue;
+      char buf[1024];
+      const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {  // end of input: a last line without a newline still counts
+        if (pending_.empty()) return false;
+        line.swap(pending_);
+        pending_.clear();
+        return true;
+      }
+      pending_.append(buf, static_cast<std::size_t>(n));
     }
-    if (g_stop) return false;
-    pollfd pfd{STDIN_FILENO, POLLIN, 0};
-    const int ready = ::poll(&pfd, 1, 200);
-    if (ready < 0 && errno != EINTR) return false;
-    if (ready <= 0) continue;
-    char buf[1024];
-    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {  // end of input: a last line without a newline still counts
-      if (pending.empty()) return false;
-      line.swap(pending);
-      pending.clear();
-      return true;
-    }
-    pending.append(buf, static_cast<std::size_t>(n));
   }
-}
+
+ private:
+  std::string pending_;
+};
 
 /// `command TOPIC`: one participant for a whole session of commands read from stdin, one per
 /// line: `KIND [--altitude M] ... [--ack-timeout S]` as for `pub --command`; blank lines and
@@ -559,7 +565,8 @@ int cmd_command(Context& c, Args& a) {
   std::fflush(stdout);
   int status = kOk;
   std::string line;
-  for (long n = 1; read_line_unless_stopped(line); ++n) {
+  StdinLines input;
+  for (long n = 1; input.next(line); ++n) {
     std::vector<std::string> words;
     std::istringstream in(line);
     for (std::string w; in >> w;) words.push_back(w);

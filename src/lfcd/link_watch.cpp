@@ -5,6 +5,7 @@
 namespace lfc::lfcd {
 
 namespace {
+/// One or two figures into a message (printf format).
 std::string format(const char* fmt, double a, double b = 0.0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, fmt, a, b);
@@ -42,9 +43,9 @@ void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHe
   if (escs != escs_) {
     std::size_t online = 0;
     for (std::size_t i = 0; i < bus.esc_count && i < bus.escs.size(); ++i) online += bus.escs[i].online ? 1 : 0;
-    events.push_back({escs == Link::kDown, format(escs == Link::kUp ? "CAN: ESCs online (%.0f of %.0f)"
-                                                                    : "CAN: ESCs offline (%.0f of %.0f reporting)",
-                                                  static_cast<double>(online), static_cast<double>(bus.esc_count))});
+    events.push_back({escs == Link::kDown, (escs == Link::kUp ? "CAN: ESCs online (" : "CAN: ESCs offline (") +
+                                               std::to_string(online) + " of " + std::to_string(bus.esc_count) +
+                                               (escs == Link::kUp ? ")" : " reporting)")});
     escs_ = escs;
   }
 }
