@@ -1,5 +1,7 @@
 #include "lfc/lfcd/link_watch.hpp"
 
+#include "lfc/lfcd/bus_freshness.hpp"
+
 #include <cstdio>
 
 namespace lfc::lfcd {
@@ -30,7 +32,8 @@ void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHe
     mocap_ = m;
   }
   if (bus.stamp_ns == 0) return;
-  const Link fc = bus.attitude_online ? Link::kUp : Link::kDown;
+  const BusView view = judge_bus(bus, now_ns, ahrs_timeout_ms_);
+  const Link fc = view.attitude_online ? Link::kUp : Link::kDown;
   if (fc != fc_) {
     events.push_back({fc == Link::kDown,
                       fc == Link::kUp        ? std::string("CAN: flight controller online")
@@ -39,7 +42,7 @@ void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHe
                                                         static_cast<double>(bus.ahrs_age_ns) * 1e-6)});
     fc_ = fc;
   }
-  const Link escs = bus.escs_online ? Link::kUp : Link::kDown;
+  const Link escs = view.escs_online ? Link::kUp : Link::kDown;
   if (escs != escs_) {
     std::size_t online = 0;
     for (std::size_t i = 0; i < bus.esc_count && i < bus.escs.size(); ++i) online += bus.escs[i].online ? 1 : 0;

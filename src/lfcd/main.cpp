@@ -236,7 +236,7 @@ int run(int argc, char** argv) {
   const std::int64_t watchdog_period_ns = notifier.watchdog_interval_us() * 500;  // half the interval
   std::int64_t next_watchdog = start_ns, next_stats = start_ns + static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
   bool guard_armed = false;
-  LinkWatch links(static_cast<std::int64_t>(cfg.flight.mocap_lost_ms * 1e6));
+  LinkWatch links(static_cast<std::int64_t>(cfg.flight.mocap_lost_ms * 1e6), cfg.can.ahrs_timeout_ms);
   MocapState link_mocap;
   BusHealth link_bus;
   std::vector<LinkEvent> link_events;

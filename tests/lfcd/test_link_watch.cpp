@@ -31,7 +31,7 @@ BusHealth bus(bool fc, bool escs, std::uint8_t esc_online) {
 }
 
 TEST(LinkWatch, MocapLostAndBackAreReportedOnceWithTheGap) {
-  LinkWatch w(500 * kMs);
+  LinkWatch w(500 * kMs, 100.0);
   std::vector<LinkEvent> ev;
   w.update(100 * kMs, MocapState{}, BusHealth{}, ev);
   EXPECT_TRUE(ev.empty()) << "nothing received yet is not a loss";
@@ -52,7 +52,7 @@ TEST(LinkWatch, MocapLostAndBackAreReportedOnceWithTheGap) {
 }
 
 TEST(LinkWatch, FlightControllerAndEscsOfflineAndOnline) {
-  LinkWatch w(500 * kMs);
+  LinkWatch w(500 * kMs, 100.0);
   std::vector<LinkEvent> ev;
   w.update(0, MocapState{}, bus(true, true, 4), ev);
   ASSERT_EQ(ev.size(), 2u);
@@ -75,7 +75,7 @@ TEST(LinkWatch, FlightControllerAndEscsOfflineAndOnline) {
 }
 
 TEST(LinkWatch, FlightControllerNeverHeardFromSaysSo) {
-  LinkWatch w(500 * kMs);
+  LinkWatch w(500 * kMs, 100.0);
   std::vector<LinkEvent> ev;
   BusHealth b = bus(false, true, 4);
   b.ahrs_stamp_ns = 0;
@@ -85,10 +85,31 @@ TEST(LinkWatch, FlightControllerNeverHeardFromSaysSo) {
 }
 
 TEST(LinkWatch, CanLinksStayUnknownUntilTheCanThreadRan) {
-  LinkWatch w(500 * kMs);
+  LinkWatch w(500 * kMs, 100.0);
   std::vector<LinkEvent> ev;
   w.update(0, MocapState{}, BusHealth{}, ev);
   EXPECT_TRUE(ev.empty());
+}
+
+}  // namespace
+}  // namespace lfc::lfcd
+
+namespace lfc::lfcd {
+namespace {
+
+// The same view as the state machine's (judge_bus): a CAN report too old to vouch for anything
+// (the CAN thread stalled) reports the flight controller and the ESCs offline.
+TEST(LinkWatch, StaleCanReportVouchesForNothing) {
+  LinkWatch w(500 * kMs, 100.0);
+  std::vector<LinkEvent> ev;
+  w.update(0, MocapState{}, bus(true, true, 4), ev);
+  ASSERT_EQ(ev.size(), 2u);
+  ev.clear();
+  w.update(2000 * kMs, MocapState{}, bus(true, true, 4), ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_TRUE(ev[0].warning);
+  EXPECT_TRUE(ev[1].warning);
+  EXPECT_EQ(ev[1].text, "CAN: ESCs offline (4 of 4 reporting)");
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 // while DISARMED, when no failsafe fires. The state machine acts on the same figures; this only
 // words them.
 //
-// Links: mocap (a sample newer than `mocap_lost_ns`), the flight controller
-// (BusHealth::attitude_online) and the ESCs (BusHealth::escs_online). Each starts unknown; the
+// Links: mocap (a sample newer than `mocap_lost_ns`), the flight controller and the ESCs as
+// judge_bus() sees them (the state machine's view: a stale CAN report vouches for nothing, the
+// ahrs age is taken at the caller's now). Each starts unknown; the
 // first observation reports it, later calls report only changes.
 // Threading: one thread (the supervisor, not real-time: it formats strings).
 
@@ -24,7 +25,8 @@ struct LinkEvent {
 
 class LinkWatch {
  public:
-  explicit LinkWatch(std::int64_t mocap_lost_ns) : mocap_lost_ns_(mocap_lost_ns) {}
+  LinkWatch(std::int64_t mocap_lost_ns, double ahrs_timeout_ms)
+      : mocap_lost_ns_(mocap_lost_ns), ahrs_timeout_ms_(ahrs_timeout_ms) {}
 
   /// Compares the links at `now_ns` (CLOCK_MONOTONIC) with the previous call and appends one
   /// event per change to `events`. `bus.stamp_ns == 0` (the CAN thread has not run): the CAN
@@ -35,6 +37,7 @@ class LinkWatch {
   enum class Link { kUnknown, kUp, kDown };
 
   std::int64_t mocap_lost_ns_;
+  double ahrs_timeout_ms_;
   Link mocap_ = Link::kUnknown;
   Link fc_ = Link::kUnknown;
   Link escs_ = Link::kUnknown;
