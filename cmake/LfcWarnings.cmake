@@ -4,10 +4,11 @@ function(lfc_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wshadow -Werror)
 endfunction()
 
-# lfc_test(name SOURCES ... LIBS ... [LABELS ...]): a GoogleTest executable registered with CTest,
+# lfc_test(name SOURCES ... LIBS ... [LABELS ...] [SERIAL]): a GoogleTest executable registered with CTest
+# (SERIAL: its cases never run next to other tests),
 # one CTest entry per test case so failures are named.
 function(lfc_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   lfc_target_warnings(${name})
@@ -18,6 +19,6 @@ function(lfc_test name)
     set(T_LABELS unit)
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${T_SERIAL})
 endfunction()
 include(GoogleTest)
