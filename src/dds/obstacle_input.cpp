@@ -45,6 +45,12 @@ struct ObstacleInput::Body {
   bool have = false;
 };
 
+int ObstacleInput::matched_array_writers() const noexcept { return array_reader_.status().matched.load(); }
+
+int ObstacleInput::matched_body_writers(std::size_t i) const noexcept {
+  return i < bodies_.size() ? bodies_[i]->reader.status().matched.load() : 0;
+}
+
 ObstacleInput::ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
                              const MocapConfig& body_filter)
     : cfg_(cfg), array_reader_(p, array_topic, QosClass::Stream) {

@@ -244,7 +244,7 @@ int run(int argc, char** argv) {
   std::int64_t next_tick = start_ns;
   for (;;) {
     // A fixed 10 Hz tick, then a non-blocking look for SIGINT/SIGTERM (a blocking sigtimedwait
-    // returned at once on the user-mode-Linux test kernel and made this loop spin).
+    // returned at once on an earlier test kernel, user-mode Linux, and made this loop spin).
     next_tick += 100'000'000;
     const timespec until{static_cast<time_t>(next_tick / 1'000'000'000), static_cast<long>(next_tick % 1'000'000'000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {

@@ -1,8 +1,8 @@
 // DroneCAN over vcan (label vcan): frames from can-utils decoded by the project, frames from
 // the project decoded identically by `candump -L` + `lfc-can decode`, NodeStatus at 1 Hz,
 // commands keeping their rate under a cangen flood, and the node riding through an interface
-// deleted and re-created while it runs. Rates and tolerances suit the one slow CPU of the
-// user-mode Linux guest.
+// deleted and re-created while it runs. Rates and tolerances suit the emulated CPUs of the
+// QEMU test guest (scripts/vcan-run).
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
@@ -230,7 +230,7 @@ TEST(VcanDroneCan, CommandsKeepTheirRateWhileCangenFloodsTheBus) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // WHEN the node sends a RawCommand every 10 ms (100 Hz) for 3 s, from a SCHED_FIFO thread as
   // the daemon's CAN thread is (where permitted: root in the guest). The gap bounds allow for
-  // the user-mode Linux guest being descheduled by a busy host (stalls of ~100 ms were seen).
+  // an emulated guest's vCPU being descheduled by a busy host (stalls of ~100 ms were seen).
   sched_param prio{};
   prio.sched_priority = 50;
   const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &prio) == 0;

@@ -1,5 +1,5 @@
 // Proves the vcan harness is real: frames cross between lfc::can::Socket and can-utils on vcan0.
-// Label vcan: runs where vcan0 exists (natively or inside the user-mode Linux guest).
+// Label vcan: runs where vcan0 exists (natively or inside the QEMU guest of scripts/vcan-run).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -163,10 +163,10 @@ TEST(SocketCan, InterfaceDeletedAndRecreatedIsReopened) {
 
 TEST(SocketCan, FullTransmitQueueIsReportedNotWaitedOn) {
   // GIVEN vcan1's transmit queue held by a "plug" qdisc that takes 4 frames (16 bytes each);
-  // in the user-mode Linux guest its module is loaded from the UML module tree first.
+  // the QEMU guest of scripts/vcan-run loads sch_plug at boot; natively modprobe is tried.
   const std::string add = "tc qdisc add dev vcan1 root plug limit 64 2>/dev/null";
   if (std::system(add.c_str()) != 0) {
-    (void)std::system("insmod $(ls /usr/lib/uml/modules/*/kernel/net/sched/sch_plug.ko | head -n 1) 2>/dev/null");
+    (void)std::system("modprobe sch_plug 2>/dev/null");
     ASSERT_EQ(std::system(add.c_str()), 0) << "cannot add a plug qdisc to vcan1 (needs root and sch_plug)";
   }
   Socket s("vcan1");

@@ -100,8 +100,8 @@ TEST(PubSub, EveryTypeRoundTripsInProcess) {
 }
 
 TEST(PubSub, EveryTypeRoundTripsBetweenProcesses) {
-  // Four lfc-topic processes at a time: the user-mode Linux guest (one CPU, no multicast on lo)
-  // discovers a handful of participants quickly, two dozen at once slowly.
+  // Four lfc-topic processes at a time: a slow or loaded machine discovers a handful of
+  // participants quickly, two dozen at once slowly.
   const int domain = test_domain();
   Participant p(domain, default_qos_file());
   const auto& types = all_types();
@@ -183,14 +183,16 @@ struct CommandLink : ::testing::Test {
   Writer<lfc_msgs::msg::CommandPubSubType> w{client, topics.command, QosClass::Command};
   Reader<lfc_msgs::msg::CommandAckPubSubType> acks{client, topics.command_ack, QosClass::Command};
 
-  // Both directions matched before the first write: an ack written while the client's reader is
-  // still being discovered is lost (volatile durability), which made a loaded CI run fail.
+  // Every end of both links matched before the first write. Matching is one-sided in DDS: the
+  // client's ack reader can have matched the daemon's ack writer while that writer has not yet
+  // matched the reader, and an ack written then never reaches the (volatile) reader. Waiting for
+  // the reader's side only is what made loaded runs lose every ack.
   void SetUp() override {
     ASSERT_TRUE(w.wait_for_readers(1, 5000));
-    for (int i = 0; i < 1000 && acks.status().matched.load() == 0; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ASSERT_EQ(acks.status().matched.load(), 1) << "the client's ack reader matched the daemon's ack writer";
+    ASSERT_TRUE(test::wait_until([&] {
+      return acks.status().matched.load() == 1 && sub.matched_ack_readers() == 1 && sub.matched_command_writers() == 1;
+    }, 10000)) << "matched: client ack reader " << acks.status().matched.load() << ", daemon ack writer "
+               << sub.matched_ack_readers() << ", daemon command reader " << sub.matched_command_writers();
   }
   static lfc_msgs::msg::Command command(std::uint32_t id, std::uint8_t kind) {
     lfc_msgs::msg::Command c;
@@ -269,8 +271,14 @@ TEST(Obstacles, ArrayAndMocapBodiesMergeAndBadArraysAreRejectedByName) {
   Participant other(domain, default_qos_file());
   Writer<lfc_msgs::msg::ObstacleArrayPubSubType> arrays(other, "rt/lfc_test/obstacles", QosClass::Stream);
   Writer<geometry_msgs::msg::PoseStampedPubSubType> pole(other, "rt/lfc_test/pole/pose", QosClass::Stream);
+  // Both ends of both links matched before the single write of each: a best-effort sample that
+  // reaches a reader before the reader has matched its writer is dropped (what lost both
+  // obstacles on loaded runs when only the writers' side was awaited).
   ASSERT_TRUE(arrays.wait_for_readers(1, 5000));
   ASSERT_TRUE(pole.wait_for_readers(1, 5000));
+  ASSERT_TRUE(test::wait_until([&] { return input.matched_array_writers() == 1 && input.matched_body_writers(0) == 1; },
+                               10000))
+      << "matched: array reader " << input.matched_array_writers() << ", body reader " << input.matched_body_writers(0);
   ObstacleSet set;
   set.count = 1;
   set.stamp_ns = lfc::mono_now_ns();

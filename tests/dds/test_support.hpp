@@ -17,6 +17,17 @@ namespace lfc::dds::test {
 /// A DDS domain derived from the pid, in [10, 209], so parallel tests do not see each other.
 inline int test_domain() { return 10 + static_cast<int>(::getpid() % 200); }
 
+/// Polls `done` every 5 ms for up to timeout_ms; true once it holds.
+template <class Pred>
+bool wait_until(Pred done, int timeout_ms) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
 struct RunResult {
   int exit_code = -1;
   std::string out;  // stdout and stderr, merged

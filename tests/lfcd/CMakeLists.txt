@@ -14,7 +14,7 @@ add_test(NAME lfcd.systemd_verify
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd.sh ${PROJECT_SOURCE_DIR}/systemd ${lfcd_exe})
 set_tests_properties(lfcd.systemd_verify PROPERTIES LABELS unit TIMEOUT 60)
 
-# End to end (label vcan: run inside scripts/vcan-run, natively or in the user-mode-Linux guest):
+# End to end (label vcan: run inside scripts/vcan-run, natively or in the QEMU guest):
 # SIL flights of lfcd and lfc-sim as two processes over DDS and vcan0, one per failure case, each
 # judged by e2e/check_flight.sh (see its header for what each asserts). Serial: they share vcan0
 # and the DDS domain.

@@ -38,6 +38,11 @@ class CommandSubscriber {
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   [[nodiscard]] std::uint64_t duplicates() const noexcept { return duplicates_; }
+  /// Command writers this subscriber's reader has matched, and ack readers its ack writer has
+  /// matched. Matching is one-sided: an ack written before the writer has matched a client's
+  /// (volatile) ack reader never reaches that client, whatever the client's own reader reports.
+  [[nodiscard]] int matched_command_writers() const noexcept { return reader_.status().matched.load(); }
+  [[nodiscard]] int matched_ack_readers() const noexcept { return ack_writer_.status().matched.load(); }
 
  private:
   CommandValidator validator_;

@@ -59,6 +59,11 @@ class ObstacleInput {
   bool poll(ObstacleSet& out, std::int64_t now_mono_ns);
   [[nodiscard]] const char* last_error() const noexcept { return last_error_; }
   [[nodiscard]] std::uint64_t rejected_arrays() const noexcept { return rejected_arrays_; }
+  /// Writers matched by the array reader, and by the reader of body `i` (in configuration
+  /// order). A best-effort sample that arrives before its reader has matched the writer is
+  /// dropped, whatever the writer reports.
+  [[nodiscard]] int matched_array_writers() const noexcept;
+  [[nodiscard]] int matched_body_writers(std::size_t i) const noexcept;
 
  private:
   struct Body;

@@ -7,7 +7,7 @@
 # Environment:
 #   LFC_SIL_SCENARIO    config/sim-scenarios name flown by both processes (experiment_arc)
 #   LFC_SIL_MISSION_S   mission duration (default the scenario's)
-#   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (100; 50 in the guest)
+#   LFC_SIL_MOCAP_HZ    mocap rate, and with it the daemon's loop periods (default 100, as shipped)
 #   LFC_SIL_FAULT       a lfc-sim stdin fault command sent LFC_SIL_FAULT_AT_S (10) s into the mission
 #   LFC_SIL_END         land (the mission, then land) | kill (a kill command LFC_SIL_END_AT_S (5) s
 #                       into the mission) | kill_daemon (SIGKILL to lfcd in HOLD) | sim_restart
@@ -22,17 +22,14 @@
 # events.env (wall-clock epoch seconds of the kill / daemon kill), bus.log, flight.mcap}.
 # Exit 0 when the sequence ran, 1 when a process died or a command was refused.
 #
-# The one-CPU user-mode-Linux guest: every system call, clock read included, costs 70-250 us
-# there and starting a process takes a second of its CPU, so (1) this script waits with bash
-# builtins only (no grep/sleep/date processes in its polling loops), and in the guest only
-# (LFC_VCAN_GUEST=1): (2) mocap runs at LFC_SIL_MOCAP_HZ = 50 with the daemon's loop periods,
-# deadlines (0.8 period) and event timeouts scaled to it, (3) ahrs.Solution runs at 25 Hz, telemetry at 2 Hz, the CAN keep-alive
-# at 50 ms, (4) the arming check accepts a mocap rate down to LFC_SIL_MIN_RATE_HZ (20), the mocap
-# reader samples up to 300 ms old, ahrs.Solution up to LFC_SIL_AHRS_TIMEOUT_MS (1500) old, the
-# mocap failsafes trip at LFC_SIL_STALE_MS / LFC_SIL_LOST_MS (250 / 1500), the deadline-miss
-# failsafe at LFC_SIL_MISS_LIMIT (200) per second (misses are still counted and reported), and
-# (5) the simulator runs above lfcd's SCHED_FIFO threads (see below). Everything else is the
-# shipped configuration.
+# The shipped configuration flies as it is, natively and in the QEMU guest of scripts/vcan-run:
+# config/lfcd.yaml and config/sim.yaml at 100 Hz mocap with every failsafe threshold as shipped.
+# The only edits are where files go (stats, trajectory), the scenario and, when asked for,
+# LFC_SIL_MOCAP_HZ (default 100, the shipped rate) with the loop periods scaled to it.
+# The FIFOs this script talks through live on a tmpfs (LFC_SIL_FIFO_DIR, default a fresh folder
+# under /dev/shm): the guest's root is the host's / over 9p, where a FIFO cannot be made.
+# This script waits with bash builtins only (no grep/sleep/date processes in its polling loops):
+# a process start costs the emulated guest tens of milliseconds of a CPU the flight needs.
 set -uo pipefail
 bin=$1 out=$2
 root=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -40,10 +37,7 @@ mkdir -p "$out"
 cd "$root"
 scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 end=${LFC_SIL_END:-land}
-# In the guest (scripts/vcan-run exports LFC_VCAN_GUEST=1) the guest settings below apply;
-# natively (a kernel with vcan) the shipped configuration flies as it is, at 100 Hz mocap.
-guest=${LFC_VCAN_GUEST:-0}
-hz=${LFC_SIL_MOCAP_HZ:-$([ "$guest" = 1 ] && echo 50 || echo 100)}
+hz=${LFC_SIL_MOCAP_HZ:-100}
 period_us=$((1000000 / hz))
 lfcd_edits=(-e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#"
             -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #"
@@ -51,23 +45,11 @@ lfcd_edits=(-e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#"
             -e "s#^    deadline_us: 8000\b#    deadline_us: $((period_us * 8 / 10))#"
             -e "s#^    event_timeout_us: 20000\b#    event_timeout_us: $((period_us * 2))#"
             -e "s#^    event_timeout_us: 30000\b#    event_timeout_us: $((period_us * 3))#"
-            -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 20000#"
             -e "s@^mission: experiment_arc\$@mission: $scenario@")
 [ -n "${LFC_SIL_MISSION_S:-}" ] &&
   lfcd_edits+=(-e "s@^mission: $scenario\$@mission: $scenario\nmission_duration_s: $LFC_SIL_MISSION_S@")
 sim_edits=(-e "s#^scenario: experiment_arc\$#scenario: $scenario#" -e "s#^  rate_hz: 100 #  rate_hz: $hz #"
            -e "s#^io_rate_hz: 100 #io_rate_hz: $hz #")
-if [ "$guest" = 1 ]; then
-  lfcd_edits+=(-e "s#^  mocap_min_rate_hz: 80 #  mocap_min_rate_hz: ${LFC_SIL_MIN_RATE_HZ:-20} #"
-               -e "s#^  rate_hz: 10  #  rate_hz: 2   #"
-               -e "/name: lfc-can/,/event_timeout_us/s#event_timeout_us: [0-9]*#event_timeout_us: 50000#"
-               -e "s#^    max_age_ms: 100 #    max_age_ms: 300 #"
-               -e "s#^  deadline_miss_limit: 5 #  deadline_miss_limit: ${LFC_SIL_MISS_LIMIT:-200} #"
-               -e "s#^  ahrs_timeout_ms: 100 #  ahrs_timeout_ms: ${LFC_SIL_AHRS_TIMEOUT_MS:-1500} #"
-               -e "s#^  mocap_stale_ms: 100 #  mocap_stale_ms: ${LFC_SIL_STALE_MS:-250} #"
-               -e "s#^  mocap_lost_ms: 500 #  mocap_lost_ms: ${LFC_SIL_LOST_MS:-1500} #")
-  sim_edits+=(-e 's#ahrs_rate_hz: 200 #ahrs_rate_hz: 25 #')
-fi
 sed "${lfcd_edits[@]}" config/lfcd.yaml > "$out/lfcd.yaml"
 sed "${sim_edits[@]}" config/sim.yaml > "$out/sim.yaml"
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
@@ -79,8 +61,11 @@ if [ -z "$mission_s" ]; then
 fi
 
 # --- builtin-only helpers ---------------------------------------------------------------------
-rm -f "$out/sim.in" "$out/cmd.in" "$out/nap"; mkfifo "$out/sim.in" "$out/cmd.in" "$out/nap"
-exec 5<>"$out/nap"  # never written: `read -t` on it is a sleep without a process
+fifos=${LFC_SIL_FIFO_DIR:-$(mktemp -d /dev/shm/lfc-sil.XXXXXX)}
+mkdir -p "$fifos"
+rm -f "$fifos/sim.in" "$fifos/cmd.in" "$fifos/nap"
+mkfifo "$fifos/sim.in" "$fifos/cmd.in" "$fifos/nap" || { echo "sil-flight: cannot make FIFOs in $fifos" >&2; exit 1; }
+exec 5<>"$fifos/nap"  # never written: `read -t` on it is a sleep without a process
 nap() { [[ $1 == -* || $1 == 0 ]] || read -r -t "$1" -u 5 _; true; }
 log() { printf '[%(%T)T] %s\n' -1 "$*" >> "$out/commands.log"; printf '[%(%T)T] %s\n' -1 "$*" >&2; }
 has() {  # has FILE REGEX: a line of FILE matches REGEX
@@ -96,15 +81,15 @@ line_of() {  # line_of FILE REGEX: the last matching line
 epoch() { printf '%s' "$EPOCHREALTIME"; }
 
 # --- processes ---------------------------------------------------------------------------------
-exec 3<>"$out/sim.in"
+exec 3<>"$fifos/sim.in"
 # One command session for the whole flight, started first: creating a DDS participant is the slow
-# part in the guest (10-15 s of its one CPU), so one per command stalled the simulator mid-flight.
+# part (seconds of a CPU in the emulated guest), so one per command would stall the flight.
 # Its stdin is the read end of cmd.in; this script holds the only write end (fd 4, which no other
 # child inherits), so closing fd 4 ends the session.
 "$bin/lfc-topic" --config "$out/lfcd.yaml" command rt/lfc/command --ack-timeout 10 --timeout 30 \
-  < "$out/cmd.in" 3>&- 5>&- > "$out/commands.out" 2>&1 &
+  < "$fifos/cmd.in" 3>&- 5>&- > "$out/commands.out" 2>&1 &
 ctl=$!
-exec 4> "$out/cmd.in"
+exec 4> "$fifos/cmd.in"
 for _ in $(seq 1 240); do has "$out/commands.out" '^ready' && break; nap 0.5; done
 bus_log=""
 if [ "${LFC_SIL_BUS_LOG:-0}" = 1 ]; then
@@ -112,9 +97,9 @@ if [ "${LFC_SIL_BUS_LOG:-0}" = 1 ]; then
   bus_log=$!
 fi
 # The simulator is the vehicle: on a real one the physics and the flight controller never wait
-# for the companion computer. On the one-CPU guest it therefore runs above lfcd's SCHED_FIFO
-# threads (LFC_SIL_SIM_PRIORITY, default 40; 0 = SCHED_OTHER), else an overloaded lfcd starves
-# the mocap it runs on.
+# for the companion computer, which here shares its CPUs. So it runs above lfcd's SCHED_FIFO
+# threads (LFC_SIL_SIM_PRIORITY, default 40; 0 = SCHED_OTHER): a busy lfcd must not starve the
+# vehicle and the mocap it flies on.
 sim_prio=${LFC_SIL_SIM_PRIORITY:-40}
 sim_sched=(chrt -f "$sim_prio")
 [ "$sim_prio" = 0 ] && sim_sched=()
@@ -265,4 +250,5 @@ kill -TERM $sim; wait $sim
 exec 4>&-; wait $ctl
 cat "$out/commands.out" >> "$out/commands.log"
 exec 3>&- 5>&-
+[ -z "${LFC_SIL_FIFO_DIR:-}" ] && rm -rf "$fifos"
 exit $status
