@@ -83,6 +83,11 @@ flight:
     speed_gain_per_s: 2.0     # convergence of the dead-reckoned sink rate
     min_thrust_ratio: 0.8     # thrust bounds, as fractions of the hover estimate
     max_thrust_ratio: 1.1
+  # Attitude mode: the flight controller flies the vehicle; its ahrs.Solution says it is alive.
+  # Older than can.ahrs_timeout_ms: a warning and a counter only. Then:
+  ahrs_hold_ms: 500           # older than this in TAKEOFF or MISSION -> HOLD (fresh again: resumable)
+  ahrs_land_ms: 1500          # older than this -> LAND
+  fc_lost_ms: 3000            # and the FC's NodeStatus silent too (can.node_offline_ms): motors stopped
   esc_failure_action: land    # land | stop: what an ESC offline or failing in flight does
   deadline_miss_limit: 5      # more deadline misses than this within the window -> LAND
   deadline_window_s: 1.0
@@ -107,7 +112,8 @@ can:
   fc_node_id: 10              # the flight controller (ahrs.Solution, onboard attitude loop)
   esc_node_ids: [20, 21, 22, 23]  # ESC i reports esc_index i
   command_priority: 0         # AttitudeSetpoint / RawCommand priority (0 = highest, as PX4)
-  ahrs_timeout_ms: 100        # ahrs.Solution older than this: attitude controller offline
+  ahrs_timeout_ms: 100        # ahrs.Solution older than this: late (attitude mode: a warning, then
+                              # flight.ahrs_hold_ms / ahrs_land_ms); motors mode: AHRS offline
   node_offline_ms: 3000       # NodeStatus silence: node offline (DroneCAN spec)
   esc_status_timeout_ms: 1200 # esc.Status older than this: ESC offline (PX4)
   esc_max_error_increase: 10  # ESC error_count growing faster than this per second: unhealthy

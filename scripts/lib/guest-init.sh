@@ -10,7 +10,7 @@
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 exec 2>&1
 job= moddir=
-off() { sync; echo 0 > /proc/sys/kernel/printk; echo 1 > /proc/sys/kernel/sysrq; echo o > /proc/sysrq-trigger; sleep 30; }
+off() { sync; echo 0 > /proc/sys/kernel/printk; echo 1 > /proc/sys/kernel/sysrq; echo o > /proc/sysrq-trigger; sleep 30 2>/dev/null; }
 fail() { echo "$*" > "$job/setup-failed"; echo "guest-init: $*"; off; }
 
 mount -t proc proc /proc || { echo "guest-init: mount /proc failed"; off; }

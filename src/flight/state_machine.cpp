@@ -73,6 +73,7 @@ const char* to_string(Failsafe f) noexcept {
     case Failsafe::kMocapStale: return "mocap_stale";
     case Failsafe::kMocapLost: return "mocap_lost";
     case Failsafe::kAttitudeOffline: return "attitude_offline";
+    case Failsafe::kAhrsLate: return "ahrs_late";
     case Failsafe::kEscFailure: return "esc_failure";
     case Failsafe::kDeadlineMisses: return "deadline_misses";
     case Failsafe::kGeofence: return "geofence";
@@ -98,6 +99,8 @@ const char* to_string(Reason r) noexcept {
     case Reason::kMocapStale: return "failsafe: mocap stale, attitude level and descending";
     case Reason::kMocapLost: return "failsafe: mocap lost, blind descent to landing";
     case Reason::kAttitudeOffline: return "failsafe: attitude controller offline, motors stopped";
+    case Reason::kAhrsLateHold: return "failsafe: flight controller's ahrs.Solution late, holding position";
+    case Reason::kAhrsLostLand: return "failsafe: flight controller's ahrs.Solution lost, landing";
     case Reason::kEscFailureLand: return "failsafe: ESC offline or failed, landing";
     case Reason::kEscFailureStop: return "failsafe: ESC offline or failed, motors stopped";
     case Reason::kDeadlineMisses: return "failsafe: repeated deadline misses, landing";
@@ -155,6 +158,12 @@ StateMachine::StateMachine(const Config& config) : cfg_(config) {
               (cfg_.geofence_max_W_m.array() > cfg_.geofence_min_W_m.array()).all(),
           "geofence_max_W_m", "must be finite and > geofence_min_W_m on every axis");
   require(std::isfinite(cfg_.geofence_hold_s) && cfg_.geofence_hold_s >= 0.0, "geofence_hold_s", "must be >= 0");
+  require(positive(cfg_.ahrs_late_ms), "ahrs_late_ms", "must be > 0");
+  require(positive(cfg_.ahrs_hold_ms) && cfg_.ahrs_hold_ms > cfg_.ahrs_late_ms, "ahrs_hold_ms",
+          "must be > ahrs_late_ms");
+  require(positive(cfg_.ahrs_land_ms) && cfg_.ahrs_land_ms > cfg_.ahrs_hold_ms, "ahrs_land_ms",
+          "must be > ahrs_hold_ms");
+  require(positive(cfg_.fc_lost_ms) && cfg_.fc_lost_ms >= cfg_.ahrs_land_ms, "fc_lost_ms", "must be >= ahrs_land_ms");
 }
 
 bool StateMachine::flying() const noexcept {
@@ -221,6 +230,38 @@ void StateMachine::set_track(Target t, const Eigen::Vector3d& point) noexcept {
   }
   out_.target = t;
   out_.point_W_m = point;
+}
+
+bool StateMachine::grade_ahrs(const Inputs& in) noexcept {
+  const bool never = in.ahrs_age_ns < 0;
+  const double age_ms = never ? 0.0 : static_cast<double>(in.ahrs_age_ns) / kNsPerMs;
+  const auto older_than = [&](double ms) { return never || age_ms > ms; };
+  // Nothing can control the vehicle: the flight controller is silent on both its streams.
+  if (!in.fc_node_online && older_than(cfg_.fc_lost_ms)) {
+    out_.failsafe = Failsafe::kAttitudeOffline;
+    go(State::kDisarmed, Reason::kAttitudeOffline, in.now_ns);
+    return true;
+  }
+  const bool late = older_than(cfg_.ahrs_late_ms);
+  if (late && !out_.ahrs_late) ++out_.ahrs_late_events;
+  out_.ahrs_late = late;
+  const Eigen::Vector3d here = mocap_fresh(in) ? in.pos_W_m : last_pos_W_m_;
+  if (older_than(cfg_.ahrs_land_ms)) {
+    if (out_.state != State::kLand) {
+      out_.failsafe = Failsafe::kAhrsLate;
+      go(State::kLand, Reason::kAhrsLostLand, in.now_ns);
+      set_track(Target::kLand, Eigen::Vector3d(here.x(), here.y(), out_.ground_z_m));
+    }
+  } else if (older_than(cfg_.ahrs_hold_ms)) {
+    if ((out_.state == State::kTakeoff || out_.state == State::kMission) && out_.failsafe != Failsafe::kAhrsLate) {
+      out_.failsafe = Failsafe::kAhrsLate;
+      go(State::kHold, Reason::kAhrsLateHold, in.now_ns);
+      set_track(Target::kHold, here);
+    }
+  } else if (!late && out_.failsafe == Failsafe::kAhrsLate && out_.state == State::kHold) {
+    out_.failsafe = Failsafe::kNone;  // back: the operator may resume the mission
+  }
+  return false;
 }
 
 void StateMachine::start_blind_landing(const Inputs& in) noexcept {
@@ -349,8 +390,10 @@ const Output& StateMachine::step(const Inputs& in) noexcept {
   }
   if (!flying()) return out_;
 
-  // 1. Nothing controllable: stop.
-  if (!in.attitude_online) {
+  // 1. Nothing controllable: stop. Attitude mode grades the flight controller's ahrs first.
+  if (cfg_.attitude_by_fc) {
+    if (grade_ahrs(in)) return out_;
+  } else if (!in.attitude_online) {
     out_.failsafe = Failsafe::kAttitudeOffline;
     go(State::kDisarmed, Reason::kAttitudeOffline, in.now_ns);
     return out_;

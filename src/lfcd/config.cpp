@@ -58,6 +58,16 @@ flight::Config flight_config_from_section(const Section& s) {
   c.deadline_miss_limit =
       static_cast<std::uint32_t>(s.integer("deadline_miss_limit", c.deadline_miss_limit, Range{0, 100000}));
   c.deadline_window_s = s.number("deadline_window_s", c.deadline_window_s, Range{0.01, 600});
+  c.ahrs_hold_ms = s.number("ahrs_hold_ms", c.ahrs_hold_ms, Range{1, 60000});
+  c.ahrs_land_ms = s.number("ahrs_land_ms", c.ahrs_land_ms, Range{1, 60000});
+  if (c.ahrs_land_ms <= c.ahrs_hold_ms) {
+    throw s.error("ahrs_land_ms", "must be greater than ahrs_hold_ms (" +
+                                      std::to_string(static_cast<int>(c.ahrs_hold_ms)) + ")");
+  }
+  c.fc_lost_ms = s.number("fc_lost_ms", c.fc_lost_ms, Range{1, 600000});
+  if (c.fc_lost_ms < c.ahrs_land_ms) {
+    throw s.error("fc_lost_ms", "must be at least ahrs_land_ms (" + std::to_string(static_cast<int>(c.ahrs_land_ms)) + ")");
+  }
   if (s.has("geofence")) {
     const Section g = s.section("geofence");
     c.geofence_min_W_m = vec3(g.numbers<3>("min_m", Range{-1000, 1000}));

@@ -58,6 +58,14 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   c.descent = descent_config_from_section(flight_section, c.vehicle.mass_kg);
   c.descent.linear_drag_N_per_mps = c.vehicle.linear_drag_N_per_mps;
   c.can = root.has("can") ? can_config_from_section(root.section("can")) : CanConfig{};
+  // The attitude link's graded rules (lfc::flight): the FC flies attitude in attitude mode, and
+  // can.ahrs_timeout_ms is where a late ahrs.Solution starts to count.
+  c.flight.attitude_by_fc = c.output_mode == OutputMode::kAttitude;
+  c.flight.ahrs_late_ms = c.can.ahrs_timeout_ms;
+  if (c.flight.ahrs_hold_ms <= c.flight.ahrs_late_ms) {
+    throw flight_section.error("ahrs_hold_ms", "must be greater than can.ahrs_timeout_ms (" +
+                                                   std::to_string(static_cast<int>(c.flight.ahrs_late_ms)) + ")");
+  }
   c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
   if (root.has("reference")) {
     const Section r = root.section("reference");

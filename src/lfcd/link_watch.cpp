@@ -2,7 +2,9 @@
 
 #include "lfc/lfcd/bus_freshness.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <utility>
 
 namespace lfc::lfcd {
 
@@ -33,13 +35,22 @@ void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHe
   }
   if (bus.stamp_ns == 0) return;
   const BusView view = judge_bus(bus, now_ns, ahrs_timeout_ms_);
-  const Link fc = view.attitude_online ? Link::kUp : Link::kDown;
+  const Link fc = view.attitude_online ? Link::kUp : view.fc_node_online && bus.ahrs_stamp_ns != 0 ? Link::kLate : Link::kDown;
   if (fc != fc_) {
-    events.push_back({fc == Link::kDown,
-                      fc == Link::kUp        ? std::string("CAN: flight controller online")
-                      : bus.ahrs_stamp_ns == 0 ? std::string("CAN: flight controller offline (no ahrs.Solution yet)")
-                                               : format("CAN: flight controller offline (ahrs.Solution %.0f ms old)",
-                                                        static_cast<double>(bus.ahrs_age_ns) * 1e-6)});
+    // The age at this reader's now when that is later than the report's: a report read late
+    // (its CAN thread stalled) carries an ahrs.Solution that was fresh when it was written.
+    const double ahrs_ms = static_cast<double>(std::max(bus.ahrs_age_ns, now_ns - bus.ahrs_stamp_ns)) * 1e-6;
+    std::string text;
+    if (fc == Link::kUp) {
+      text = "CAN: flight controller online";
+    } else if (fc == Link::kLate) {
+      text = format("CAN: flight controller's ahrs.Solution late (%.0f ms old; its NodeStatus is current)", ahrs_ms);
+    } else if (bus.ahrs_stamp_ns == 0) {
+      text = "CAN: flight controller offline (no ahrs.Solution yet)";
+    } else {
+      text = format("CAN: flight controller offline (ahrs.Solution %.0f ms old)", ahrs_ms);
+    }
+    events.push_back({fc != Link::kUp, std::move(text)});
     fc_ = fc;
   }
   const Link escs = view.escs_online ? Link::kUp : Link::kDown;

@@ -333,7 +333,9 @@ int run(int argc, char** argv) {
         ", \"rejected_future\": " + std::to_string(mc.rejected_future.load()) + "},\n" +
         "  \"can\": {\"rx_malformed\": " + std::to_string(rx.malformed()) + ", \"rx_foreign\": " +
         std::to_string(foreign) + ", \"rx_incomplete\": " + std::to_string(rx.incomplete) + "},\n";
-    write_stats(cfg.stats_file, monitors, can_if, mm, last.state, inputs, mono_now_ns() - start_ns);
+    const std::string with_ahrs =
+        inputs + "  \"ahrs_late_events\": " + std::to_string(last.ahrs_late_events) + ",\n";
+    write_stats(cfg.stats_file, monitors, can_if, mm, last.state, with_ahrs, mono_now_ns() - start_ns);
   }
   spdlog::info("stopped in state {}; {} stop commands sent", flight::to_string(last.state), can_if.stops_sent());
   return 0;

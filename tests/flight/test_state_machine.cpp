@@ -31,6 +31,8 @@ class FlightTest : public ::testing::Test {
     in.pos_W_m = pos;
     in.vel_W_mps = vel;
     in.attitude_online = true;
+    in.ahrs_age_ns = 5 * kMs;
+    in.fc_node_online = true;
     in.escs_online = true;
     in.escs_healthy = true;
     in.mission_loaded = true;
@@ -554,6 +556,124 @@ TEST_F(FlightStopOnEsc, EscFailureStopsWhenConfigured) {
   EXPECT_EQ(sm.output().state, State::kDisarmed);
   EXPECT_EQ(sm.output().action, Action::kMotorsOff);
   EXPECT_EQ(sm.output().last.reason, Reason::kEscFailureStop);
+}
+
+// ---- attitude mode: the flight controller's ahrs.Solution, graded --------------------------
+
+class FlightAttitudeMode : public FlightTest {
+ protected:
+  static Config attitude_config() {
+    Config c;
+    c.attitude_by_fc = true;
+    return c;
+  }
+  FlightAttitudeMode() : FlightTest(attitude_config()) {}
+  /// Healthy inputs with the flight controller's NodeStatus current and ahrs `age_ms` old.
+  Inputs with_ahrs(double age_ms, bool node_online = true) const {
+    Inputs in = good();
+    in.ahrs_age_ns = static_cast<std::int64_t>(age_ms * 1e6);
+    in.fc_node_online = node_online;
+    in.attitude_online = node_online && age_ms <= cfg.ahrs_late_ms;
+    return in;
+  }
+};
+
+TEST_F(FlightAttitudeMode, LateAhrsIsAWarningAndACounterOnly) {
+  to_mission();
+  run(with_ahrs(5));
+  EXPECT_FALSE(sm.output().ahrs_late);
+  run(with_ahrs(100));  // at the threshold: not late
+  EXPECT_FALSE(sm.output().ahrs_late);
+  run(with_ahrs(101));
+  EXPECT_TRUE(sm.output().ahrs_late);
+  EXPECT_EQ(sm.output().ahrs_late_events, 1u);
+  run(with_ahrs(499));
+  EXPECT_EQ(sm.output().state, State::kMission) << "a late ahrs.Solution never stops the motors by itself";
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
+  run(with_ahrs(4));
+  EXPECT_FALSE(sm.output().ahrs_late);
+  run(with_ahrs(150));
+  EXPECT_EQ(sm.output().ahrs_late_events, 2u) << "each time it becomes late counts once";
+  EXPECT_EQ(sm.output().state, State::kMission);
+}
+
+TEST_F(FlightAttitudeMode, AhrsLateBeyondTheHoldLimitHoldsAndIsResumable) {
+  to_mission();
+  pos = Eigen::Vector3d(0.7, -0.2, 1.1);
+  run(with_ahrs(500));
+  EXPECT_EQ(sm.output().state, State::kMission);
+  run(with_ahrs(501));
+  EXPECT_EQ(sm.output().state, State::kHold);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kAhrsLate);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAhrsLateHold);
+  EXPECT_EQ(sm.output().target, Target::kHold);
+  EXPECT_EQ(sm.output().point_W_m, pos) << "holds where it is";
+  EXPECT_TRUE(is_failsafe(Reason::kAhrsLateHold));
+  expect_reject(Command::kMission, with_ahrs(600), Reason::kRejectFailsafeActive);
+  run(with_ahrs(5));
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone) << "fresh again: the failsafe clears";
+  EXPECT_EQ(sm.output().state, State::kHold) << "but the vehicle stays in HOLD until told";
+  EXPECT_TRUE(sm.command(Command::kMission, with_ahrs(5)).accepted);
+}
+
+TEST_F(FlightAttitudeMode, AhrsLostBeyondTheLandLimitLandsAndKeepsLanding) {
+  to_mission();
+  run(with_ahrs(600));
+  ASSERT_EQ(sm.output().state, State::kHold);
+  run(with_ahrs(1500));
+  EXPECT_EQ(sm.output().state, State::kHold);
+  run(with_ahrs(1501));
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAhrsLostLand);
+  EXPECT_EQ(sm.output().action, Action::kTrack) << "a controlled landing, motors running";
+  const auto transitions = sm.output().transitions;
+  run(with_ahrs(5));
+  EXPECT_EQ(sm.output().state, State::kLand) << "a landing goes on when ahrs comes back";
+  EXPECT_EQ(sm.output().transitions, transitions);
+}
+
+TEST_F(FlightAttitudeMode, MotorsStopOnlyWhenTheFlightControllerIsSilentOnBothStreams) {
+  to_mission();
+  run(with_ahrs(2999, false));
+  EXPECT_EQ(sm.output().state, State::kLand) << "NodeStatus silent, ahrs 3 s old: landing, not stopped";
+  run(with_ahrs(5000, true));
+  EXPECT_EQ(sm.output().state, State::kLand) << "NodeStatus current: alive, however old its ahrs";
+  run(with_ahrs(3001, false));
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().action, Action::kMotorsOff);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kAttitudeOffline);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAttitudeOffline);
+}
+
+TEST_F(FlightAttitudeMode, AStallOfAFewHundredMillisecondsLeavesTheMissionFlying) {
+  // The stall that once stopped the motors at 1.2 m: every thread late by 112 ms.
+  to_mission();
+  for (int i = 0; i < 12; ++i) run(with_ahrs(5.0 + 10.0 * i));
+  run(with_ahrs(117));
+  run(with_ahrs(3));
+  EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().action, Action::kTrack);
+  EXPECT_EQ(sm.output().ahrs_late_events, 1u);
+}
+
+TEST_F(FlightAttitudeMode, OnTheGroundArmedAhrsLateStillDisarms) {
+  to_armed();
+  run(with_ahrs(150));
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAttitudeOffline);
+}
+
+TEST(FlightConfig, AhrsLimitsMustRise) {
+  Config c;
+  c.ahrs_hold_ms = 100.0;  // = ahrs_late_ms
+  EXPECT_THROW(StateMachine{c}, std::invalid_argument);
+  c = Config{};
+  c.ahrs_land_ms = 400.0;
+  EXPECT_THROW(StateMachine{c}, std::invalid_argument);
+  c = Config{};
+  c.fc_lost_ms = 1000.0;
+  EXPECT_THROW(StateMachine{c}, std::invalid_argument);
 }
 
 TEST_F(FlightTest, DeadlineMissesAboveLimitInWindowLand) {

@@ -66,5 +66,21 @@ TEST(BusFreshness, ReporterSaysOfflineStaysOffline) {
   EXPECT_FALSE(judge_bus(b, 1001 * kMs, 100.0).attitude_online);
 }
 
+TEST(BusFreshness, FlightControllerNodeIsOnlineByItsNodeStatusAndHealth) {
+  BusHealth b = healthy_report(1000 * kMs, 800 * kMs);  // ahrs 200 ms old: late
+  b.fc_node_online = true;
+  b.fc_health = 2;  // ERROR: alive
+  const BusView late = judge_bus(b, 1001 * kMs, 100.0);
+  EXPECT_FALSE(late.attitude_online);
+  EXPECT_TRUE(late.fc_node_online) << "a late ahrs.Solution alone does not make the node offline";
+  b.fc_health = 3;  // CRITICAL
+  EXPECT_FALSE(judge_bus(b, 1001 * kMs, 100.0).fc_node_online);
+  b.fc_health = 0;
+  b.fc_node_online = false;
+  EXPECT_FALSE(judge_bus(b, 1001 * kMs, 100.0).fc_node_online);
+  b.fc_node_online = true;
+  EXPECT_FALSE(judge_bus(b, 1000 * kMs + kBusReportStale_ns, 100.0).fc_node_online) << "a stale report vouches for nothing";
+}
+
 }  // namespace
 }  // namespace lfc::lfcd

@@ -114,3 +114,40 @@ TEST(LinkWatch, StaleCanReportVouchesForNothing) {
 
 }  // namespace
 }  // namespace lfc::lfcd
+
+namespace lfc::lfcd {
+namespace {
+
+// Attitude mode's graded rule starts with a warning: a flight controller whose NodeStatus is
+// current but whose ahrs.Solution is late is named as late, not offline, with the age at the
+// watcher's now (the report itself said 0 ms: it was written just before its thread stalled).
+TEST(LinkWatch, LateAhrsFromALiveFlightControllerIsReportedAsLate) {
+  LinkWatch w(500 * kMs, 100.0);
+  std::vector<LinkEvent> ev;
+  BusHealth b = bus(true, true, 4);
+  b.fc_node_online = true;
+  b.ahrs_stamp_ns = 1000 * kMs;
+  b.ahrs_age_ns = 0;
+  b.stamp_ns = 1000 * kMs;
+  w.update(1000 * kMs, MocapState{}, b, ev);
+  ASSERT_EQ(ev.size(), 2u);
+  ev.clear();
+  w.update(1150 * kMs, MocapState{}, b, ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_TRUE(ev[0].warning);
+  EXPECT_EQ(ev[0].text, "CAN: flight controller's ahrs.Solution late (150 ms old; its NodeStatus is current)");
+  ev.clear();
+  w.update(1300 * kMs, MocapState{}, b, ev);
+  EXPECT_TRUE(ev.empty()) << "still late: no new event";
+  // Then its NodeStatus goes silent too: offline, said once.
+  b.fc_node_online = false;
+  b.attitude_online = false;
+  b.stamp_ns = 4200 * kMs;
+  w.update(4200 * kMs, MocapState{}, b, ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_TRUE(ev[0].warning);
+  EXPECT_EQ(ev[0].text, "CAN: flight controller offline (ahrs.Solution 3200 ms old)");
+}
+
+}  // namespace
+}  // namespace lfc::lfcd

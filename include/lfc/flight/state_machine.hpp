@@ -17,7 +17,15 @@
 //     recovers before mocap_lost_ms resumes what the vehicle was doing;
 //   mocap older than mocap_lost_ms (500 ms) -> LAND, blind (kLevelDescend) until the estimated
 //     touchdown time plus a margin, then DISARMED (motors stopped);
-//   attitude controller (or, in motors mode, the AHRS) offline -> nothing is controllable:
+//   attitude mode (attitude_by_fc: the flight controller flies attitude, lfcd steers it), graded
+//     on the age of the last ahrs.Solution, which says the flight controller is alive:
+//     older than ahrs_late_ms (100 ms) -> a warning and a counter (Output::ahrs_late,
+//     ahrs_late_events), nothing else; older than ahrs_hold_ms (500 ms) in TAKEOFF or MISSION ->
+//     HOLD; older than ahrs_land_ms (1500 ms) -> LAND; motors stopped only when the flight
+//     controller is also silent by its NodeStatus and ahrs is older than fc_lost_ms (3000 ms):
+//     then nothing can control the vehicle. Recovery: a fresh ahrs.Solution clears the warning
+//     and, in HOLD, the failsafe (the operator may resume the mission); a LAND goes on;
+//   motors mode (lfcd's own attitude loop), the AHRS offline -> nothing is controllable:
 //     DISARMED, motors stopped;
 //   an ESC offline or unhealthy in flight -> LAND or stop, as configured (esc_failure_action);
 //   deadline misses above deadline_miss_limit within deadline_window_s -> LAND;
@@ -60,6 +68,7 @@ enum class Failsafe : std::uint8_t {
   kMocapStale,       ///< mocap older than mocap_stale_ms
   kMocapLost,        ///< mocap older than mocap_lost_ms
   kAttitudeOffline,  ///< the attitude controller / AHRS node went offline
+  kAhrsLate,         ///< attitude mode: the flight controller's ahrs.Solution late (HOLD, LAND)
   kEscFailure,       ///< an ESC offline or reporting errors
   kDeadlineMisses,   ///< too many deadline misses in the window
   kGeofence,         ///< outside the geofence box
@@ -85,6 +94,8 @@ enum class Reason : std::uint8_t {
   kMocapStale,
   kMocapLost,
   kAttitudeOffline,
+  kAhrsLateHold,
+  kAhrsLostLand,
   kEscFailureLand,
   kEscFailureStop,
   kDeadlineMisses,
@@ -140,6 +151,13 @@ struct Config {
   // Blind descent (no mocap): speed used to estimate the time to the ground, plus a margin.
   double blind_descent_speed_mps = 0.3;
   double blind_landing_margin_s = 2.0;
+  // The attitude link. attitude_by_fc: a flight controller flies attitude (output_mode
+  // attitude) and the graded ahrs rules apply; false: lfcd's own attitude loop (motors mode).
+  bool attitude_by_fc = false;
+  double ahrs_late_ms = 100.0;   ///< warning and counter
+  double ahrs_hold_ms = 500.0;   ///< TAKEOFF / MISSION -> HOLD
+  double ahrs_land_ms = 1500.0;  ///< -> LAND
+  double fc_lost_ms = 3000.0;    ///< and NodeStatus silent too -> motors stopped
   // Failures.
   EscFailureAction esc_failure_action = EscFailureAction::kLand;
   std::uint32_t deadline_miss_limit = 5;  ///< more than this many in the window -> LAND
@@ -160,6 +178,8 @@ struct Inputs {
   Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
   bool attitude_online = false;       ///< attitude controller (attitude mode) / AHRS (motors mode)
+  std::int64_t ahrs_age_ns = -1;      ///< now - the last ahrs.Solution; -1: none yet
+  bool fc_node_online = false;        ///< the flight controller's NodeStatus fresh, health below critical
   bool escs_online = false;           ///< every configured ESC reported within its timeout
   bool escs_healthy = false;          ///< and none reports an error
   std::uint64_t deadline_misses = 0;  ///< cumulative count from the deadline monitor
@@ -186,6 +206,10 @@ struct Output {
   /// Incremented on every transition; compare to see whether `last` is new.
   std::uint32_t transitions = 0;
   Transition last{};
+  /// Attitude mode: the last ahrs.Solution is older than ahrs_late_ms now (a warning), and how
+  /// many times it became so since start.
+  bool ahrs_late = false;
+  std::uint32_t ahrs_late_events = 0;
 };
 
 /// The answer to a command: accepted (with the transition it caused) or rejected with why.
@@ -217,6 +241,8 @@ class StateMachine {
   [[nodiscard]] bool mocap_fresh(const Inputs& in) const noexcept;
   void start_blind_landing(const Inputs& in) noexcept;
   void update_deadline_window(const Inputs& in) noexcept;
+  /// The graded attitude-mode rules; true when the step is over (motors stopped).
+  bool grade_ahrs(const Inputs& in) noexcept;
 
   Config cfg_;
   Output out_;

@@ -6,13 +6,16 @@
 // long the thread was preempted or slept. Two rules, both on CLOCK_MONOTONIC:
 //  - the attitude controller counts as online only while the last ahrs.Solution is younger than
 //    the configured ahrs timeout, measured at the reader's now (not the reporter's);
-//  - a report older than the stale limit vouches for nothing (ESCs, attitude): the limit is
+//  - the flight controller's node counts as online while its NodeStatus is within
+//    node_offline_ms and reports a health below critical (the CAN thread's judgement);
+//  - a report older than the stale limit vouches for nothing (ESCs, attitude, node): the limit is
 //    kBusReportStale_ns (500 ms) or the ahrs timeout when that is longer. A fixed 500 ms limit
 //    below a longer configured ahrs timeout declared a controller offline whose data was
 //    within its own timeout, whenever one CAN cycle (preempted on a one-CPU machine) took
 //    more than 500 ms.
 // Threading: pure functions, no state. RT-safe.
 
+#include "lfc/can/dronecan/messages.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 
 #include <algorithm>
@@ -25,6 +28,7 @@ inline constexpr std::int64_t kBusReportStale_ns = 500'000'000;
 /// What the state machine may believe about the bus at now_ns.
 struct BusView {
   bool attitude_online = false;
+  bool fc_node_online = false;
   bool escs_online = false;
   bool escs_healthy = false;
 };
@@ -38,6 +42,7 @@ struct BusView {
   if (!report_fresh) return v;
   const bool ahrs_fresh = b.ahrs_stamp_ns > 0 && now_ns - b.ahrs_stamp_ns <= ahrs_timeout_ns;
   v.attitude_online = b.attitude_online && ahrs_fresh;
+  v.fc_node_online = b.fc_node_online && b.fc_health < dronecan::NodeStatus::kHealthCritical;
   v.escs_online = b.escs_online;
   v.escs_healthy = b.escs_healthy;
   return v;

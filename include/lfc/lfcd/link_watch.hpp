@@ -34,7 +34,7 @@ class LinkWatch {
   void update(std::int64_t now_ns, const MocapState& mocap, const BusHealth& bus, std::vector<LinkEvent>& events);
 
  private:
-  enum class Link { kUnknown, kUp, kDown };
+  enum class Link { kUnknown, kUp, kLate, kDown };  ///< kLate: the FC alive by NodeStatus, its ahrs late
 
   std::int64_t mocap_lost_ns_;
   double ahrs_timeout_ms_;

@@ -26,14 +26,28 @@
 # config/lfcd.yaml and config/sim.yaml at 100 Hz mocap with every failsafe threshold as shipped.
 # The only edits are where files go (stats, trajectory), the scenario and, when asked for,
 # LFC_SIL_MOCAP_HZ (default 100, the shipped rate) with the loop periods scaled to it.
-# The FIFOs this script talks through live on a tmpfs (LFC_SIL_FIFO_DIR, default a fresh folder
-# under /dev/shm): the guest's root is the host's / over 9p, where a FIFO cannot be made.
+# Every file of the flight (logs, CSVs, FIFOs) lives on a tmpfs while it flies (LFC_SIL_WORK_DIR,
+# default a fresh folder under /dev/shm) and is copied to OUT_DIR when it ends. The QEMU guest's
+# root is the host's / over virtio-9p, where a FIFO cannot be made, and writing to it stalls the
+# whole guest: cyclictest at SCHED_FIFO 80 in the guest, 30 s, while a shell appends 20000 lines
+# of 80 bytes: max 72 ms to a file over 9p, 11-13 ms to /dev/shm (2026-12-15, rt kernel, idle
+# host). The binaries the flight starts while flying (cangen) are read once beforehand.
 # This script waits with bash builtins only (no grep/sleep/date processes in its polling loops):
 # a process start costs the emulated guest tens of milliseconds of a CPU the flight needs.
 set -uo pipefail
-bin=$1 out=$2
+bin=$1 final_out=$2
 root=$(cd "$(dirname "$0")/../../.." && pwd)
+mkdir -p "$final_out" || exit 1
+final_out=$(cd "$final_out" && pwd)
+out=${LFC_SIL_WORK_DIR:-$(mktemp -d /dev/shm/lfc-sil.XXXXXX)} || { echo "sil-flight: no work folder on /dev/shm" >&2; exit 1; }
 mkdir -p "$out"
+fifos=$out
+finish() {  # copies the flight's files (not its FIFOs) to OUT_DIR and removes the work folder
+  local f
+  for f in "$out"/*; do [ -f "$f" ] && cp "$f" "$final_out/"; done
+  [ -z "${LFC_SIL_WORK_DIR:-}" ] && rm -rf "$out"
+}
+trap finish EXIT
 cd "$root"
 scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 end=${LFC_SIL_END:-land}
@@ -61,8 +75,6 @@ if [ -z "$mission_s" ]; then
 fi
 
 # --- builtin-only helpers ---------------------------------------------------------------------
-fifos=${LFC_SIL_FIFO_DIR:-$(mktemp -d /dev/shm/lfc-sil.XXXXXX)}
-mkdir -p "$fifos"
 rm -f "$fifos/sim.in" "$fifos/cmd.in" "$fifos/nap"
 mkfifo "$fifos/sim.in" "$fifos/cmd.in" "$fifos/nap" || { echo "sil-flight: cannot make FIFOs in $fifos" >&2; exit 1; }
 exec 5<>"$fifos/nap"  # never written: `read -t` on it is a sleep without a process
@@ -81,6 +93,8 @@ line_of() {  # line_of FILE REGEX: the last matching line
 epoch() { printf '%s' "$EPOCHREALTIME"; }
 
 # --- processes ---------------------------------------------------------------------------------
+# Read what starts mid-flight once now, so that its start does not go to the 9p root then.
+for b in cangen candump; do p=$(command -v $b) && cat "$p" > /dev/null; done
 exec 3<>"$fifos/sim.in"
 # One command session for the whole flight, started first: creating a DDS participant is the slow
 # part (seconds of a CPU in the emulated guest), so one per command would stall the flight.
@@ -250,5 +264,4 @@ kill -TERM $sim; wait $sim
 exec 4>&-; wait $ctl
 cat "$out/commands.out" >> "$out/commands.log"
 exec 3>&- 5>&-
-[ -z "${LFC_SIL_FIFO_DIR:-}" ] && rm -rf "$fifos"
 exit $status

@@ -38,6 +38,8 @@ flight::Inputs ReferenceGenerator::inputs(std::int64_t now_ns, const MocapState&
   in.vel_W_mps = m.vel_valid ? eig(m.vel_W_mps) : Eigen::Vector3d::Zero();
   const BusView bus = judge_bus(b, now_ns, cfg_.can.ahrs_timeout_ms);
   in.attitude_online = bus.attitude_online;
+  in.fc_node_online = bus.fc_node_online;
+  in.ahrs_age_ns = b.ahrs_stamp_ns > 0 ? std::max<std::int64_t>(0, now_ns - b.ahrs_stamp_ns) : -1;
   in.escs_online = bus.escs_online;
   in.escs_healthy = bus.escs_healthy;
   SupervisorState sup;
@@ -190,6 +192,7 @@ void ReferenceGenerator::build_reference(const flight::Output& o, const MocapSta
   ref_.failsafe = o.failsafe;
   ref_.last_reason = o.last.reason;
   ref_.transitions = o.transitions;
+  ref_.ahrs_late_events = o.ahrs_late_events;
   ref_.pos_W_m = arr(r);
   ref_.vel_W_mps = arr(rv);
   ref_.acc_W_mps2 = arr(ra);
