@@ -1,7 +1,14 @@
-# lfc_target_warnings(target): the project's own targets build with these warnings as errors.
-# Generated code (fastddsgen output) and third-party headers are not held to them.
+# lfc_target_warnings(target): the project's own targets build with these warnings, as errors
+# when LFC_WERROR is on (every preset in CMakePresets.json, so developers and CI; off for a
+# plain `cmake -S . -B build`, so a packager's or user's build with another compiler or
+# optimisation level is not stopped by a new warning). Generated code (fastddsgen output) and
+# third-party headers are not held to them.
+option(LFC_WERROR "Treat warnings in lfc's own targets as errors" OFF)
 function(lfc_target_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wshadow -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wconversion -Wshadow)
+  if(LFC_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
 endfunction()
 
 # lfc_test(name SOURCES ... LIBS ... [LABELS ...] [SERIAL]): a GoogleTest executable registered with CTest

@@ -29,8 +29,9 @@ mission: experiment_arc
 # mocap-to-CAN latency is the sum of the stages either way), so each deadline measures its own
 # stage; with one CPU per thread (cpus: [n]) the order does not matter. Modest SCHED_FIFO
 # priorities (below the kernel's threaded IRQs at 50) leave the machine usable.
-# Deadlines are sized for the one-CPU user-mode-Linux test guest, where a system call costs
-# 150-250 us and a cycle makes about ten; on a companion computer 2000 us is ample.
+# Deadlines are 8 ms of the 10 ms period, sized so that the emulated QEMU test guest
+# (docs/architecture.md, "The test guest") flies at these settings; on a companion computer
+# 2000 us is ample.
 threads:
   mocap_input:
     name: lfc-mocap

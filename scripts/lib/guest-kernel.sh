@@ -31,15 +31,24 @@ lfc_guest_kernel_package() {
   apt-cache depends "$meta" 2>/dev/null | awk '/Depends: linux-image-[0-9]/ { print $2; exit }'
 }
 
+# _lfc_guest_resolve generic|rt: sets LFC_GUEST_PKG and LFC_GUEST_VERSION from apt's lists.
+_lfc_guest_resolve() {
+  LFC_GUEST_PKG=$(lfc_guest_kernel_package "$1") || return 1
+  [ -n "$LFC_GUEST_PKG" ] || return 1
+  LFC_GUEST_VERSION=$(apt-cache policy "$LFC_GUEST_PKG" 2>/dev/null | awk '/Candidate:/ { print $2; exit }')
+  [ -n "$LFC_GUEST_VERSION" ] && [ "$LFC_GUEST_VERSION" != "(none)" ]
+}
+
 # lfc_guest_prepare generic|rt: makes sure the cache holds the kernel and initramfs of the
 # current package version; prints the cache folder. Errors name what failed and go to stderr.
 lfc_guest_prepare() {
   local flavour=$1 pkg version dir tmp
-  pkg=$(lfc_guest_kernel_package "$flavour") || return 1
-  [ -n "$pkg" ] || { echo "guest kernel: apt-cache names no kernel for the $flavour flavour (run apt-get update)" >&2; return 1; }
-  version=$(apt-cache policy "$pkg" 2>/dev/null | awk '/Candidate:/ { print $2; exit }')
-  [ -n "$version" ] && [ "$version" != "(none)" ] ||
-    { echo "guest kernel: no candidate version of $pkg (run apt-get update)" >&2; return 1; }
+  _lfc_guest_resolve "$flavour" || {
+    # Package lists missing or stale: refresh them once (as root) and ask again.
+    [ "$(id -u)" -eq 0 ] && echo "guest kernel: refreshing the package lists (apt-get update)" >&2 &&
+      apt-get update -q >/dev/null 2>&1 && _lfc_guest_resolve "$flavour"
+  } || { echo "guest kernel: apt knows no $flavour kernel package (apt-get update, as root)" >&2; return 1; }
+  pkg=$LFC_GUEST_PKG version=$LFC_GUEST_VERSION
   dir="$(lfc_guest_cache_root)/${pkg}_${version//:/%}"
   if [ -f "$dir/ready" ]; then printf '%s' "$dir"; return 0; fi
 

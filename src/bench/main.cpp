@@ -221,8 +221,12 @@ int run(const Options& opt) {
   }
   (void)rt::lock_process_memory();
 
-  char tmpl[] = "/tmp/lfc-bench-XXXXXX";
-  if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("cannot create a temporary directory in /tmp");
+  // $TMPDIR (default /tmp) holds lfcd's stage file and the load's scratch files: in the QEMU test
+  // guest /tmp is the host's over 9p, whose writes stall the guest; TMPDIR=/dev/shm avoids that.
+  const char* tmp_env = std::getenv("TMPDIR");
+  const std::string tmp_base = tmp_env != nullptr && *tmp_env != '\0' ? tmp_env : "/tmp";
+  std::string tmpl = tmp_base + "/lfc-bench-XXXXXX";
+  if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory in " + tmp_base);
   const std::string tmpdir = tmpl;
 
   std::unique_ptr<Child> stress;

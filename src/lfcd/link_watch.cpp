@@ -19,7 +19,8 @@ std::string format(const char* fmt, double a, double b = 0.0) {
 
 void LinkWatch::update(std::int64_t now_ns, const MocapState& mocap, const BusHealth& bus,
                        std::vector<LinkEvent>& events) {
-  const std::int64_t age_ns = mocap.seq == 0 ? -1 : now_ns - mocap.receive_ns;
+  // A sample received after this watcher read its clock is 0 old, not negative (which read as lost).
+  const std::int64_t age_ns = mocap.seq == 0 ? -1 : std::max<std::int64_t>(0, now_ns - mocap.receive_ns);
   const Link m = (age_ns >= 0 && age_ns <= mocap_lost_ns_) ? Link::kUp : Link::kDown;
   if (m != mocap_ && !(mocap_ == Link::kUnknown && m == Link::kDown && mocap.seq == 0)) {
     if (m == Link::kUp) {

@@ -151,3 +151,21 @@ TEST(LinkWatch, LateAhrsFromALiveFlightControllerIsReportedAsLate) {
 
 }  // namespace
 }  // namespace lfc::lfcd
+
+namespace lfc::lfcd {
+namespace {
+
+// The supervisor reads its clock, then the mocap state: a sample that arrived in between is
+// newer than "now". It is fresh, not lost ("mocap lost: no sample for -0 ms" was logged).
+TEST(LinkWatch, ASampleNewerThanTheWatchersClockIsFresh) {
+  LinkWatch w(500 * kMs, 100.0);
+  std::vector<LinkEvent> ev;
+  w.update(1000 * kMs, sample(995 * kMs, 100), BusHealth{}, ev);
+  ASSERT_EQ(ev.size(), 1u);
+  ev.clear();
+  w.update(1100 * kMs, sample(1100 * kMs + 300'000, 100), BusHealth{}, ev);
+  EXPECT_TRUE(ev.empty()) << (ev.empty() ? "" : ev[0].text);
+}
+
+}  // namespace
+}  // namespace lfc::lfcd

@@ -84,13 +84,15 @@ DsdlDefinition normalize_dsdl(std::string_view full_name, std::string_view text)
       if (type.back() != ']') fail("bad array type '" + std::string(type) + "'");
       std::string_view inner = type.substr(br + 1, type.size() - br - 2);
       type = type.substr(0, br);
+      // Built by append, not `"[" + std::string(...)`: GCC 12 at -O3 reports a false
+      // -Wrestrict on the operator+ form (GCC bug 105329).
       if (inner.substr(0, 2) == "<=") {
-        array = "[<=" + std::string(inner.substr(2)) + "]";
+        array.append("[<=").append(inner.substr(2)).append("]");
       } else if (inner.substr(0, 1) == "<") {
         const long n = std::stol(std::string(inner.substr(1)));
-        array = "[<=" + std::to_string(n - 1) + "]";
+        array.append("[<=").append(std::to_string(n - 1)).append("]");
       } else {
-        array = "[" + std::string(inner) + "]";
+        array.append("[").append(inner).append("]");
       }
     }
     if (has_bit_suffix(type, "void")) {
