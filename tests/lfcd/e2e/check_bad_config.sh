@@ -13,7 +13,8 @@ expect() {  # expect NAME STATUS PATTERN -- ARGS...
     echo "FAIL: $name: status $rc, stderr: $err"; fail=1; fi
 }
 sed 's/^  mocap_stale_ms: 100 /  mocap_stale_ms: 0 /' "$root/config/lfcd.yaml" > "$tmp/a.yaml"
-expect "out of range" 2 "a.yaml:70: flight.mocap_stale_ms: 0 is out of range [1, 10000]" -- --config "$tmp/a.yaml"
+line=$(grep -n '^  mocap_stale_ms: ' "$root/config/lfcd.yaml" | cut -d: -f1)  # the line the error must name
+expect "out of range" 2 "a.yaml:$line: flight.mocap_stale_ms: 0 is out of range [1, 10000]" -- --config "$tmp/a.yaml"
 sed 's/^output_mode: attitude/output_mode: thrust/' "$root/config/lfcd.yaml" > "$tmp/b.yaml"
 expect "bad choice" 2 "b.yaml:10: output_mode: 'thrust' is not one of: attitude, motors" -- --config "$tmp/b.yaml"
 printf 'output_mode: attitude\nmission: experiment_arc\nthreads: {}\nbogus: 1\n' > "$tmp/c.yaml"
