@@ -90,8 +90,9 @@ flight:
   ahrs_land_ms: 1500          # older than this -> LAND
   fc_lost_ms: 3000            # and the FC's NodeStatus silent too (can.node_offline_ms): motors stopped
   esc_failure_action: land    # land | stop: what an ESC offline or failing in flight does
-  deadline_miss_limit: 5      # more deadline misses than this within the window -> LAND
+  deadline_miss_limit: 5      # more deadline misses than this within a window: a burst (warning)
   deadline_window_s: 1.0
+  deadline_land_windows: 3    # bursts in this many consecutive windows -> LAND (1: the first burst)
   geofence:                   # box in the mocap frame W (ENU), m
     min_m: [-3.0, -3.0, -0.5]
     max_m: [3.0, 3.0, 2.5]

@@ -154,6 +154,7 @@ StateMachine::StateMachine(const Config& config) : cfg_(config) {
   require(std::isfinite(cfg_.blind_landing_margin_s) && cfg_.blind_landing_margin_s >= 0.0,
           "blind_landing_margin_s", "must be >= 0");
   require(positive(cfg_.deadline_window_s), "deadline_window_s", "must be > 0");
+  require(cfg_.deadline_land_windows >= 1, "deadline_land_windows", "must be >= 1");
   require(cfg_.geofence_min_W_m.allFinite() && cfg_.geofence_max_W_m.allFinite() &&
               (cfg_.geofence_max_W_m.array() > cfg_.geofence_min_W_m.array()).all(),
           "geofence_max_W_m", "must be finite and > geofence_min_W_m on every axis");
@@ -279,11 +280,19 @@ void StateMachine::update_deadline_window(const Inputs& in) noexcept {
   if (window_start_ns_ < 0 || in.deadline_misses < window_start_misses_) {
     window_start_ns_ = in.now_ns;
     window_start_misses_ = in.deadline_misses;
+    window_over_ = false;
+    burst_streak_ = 0;
   }
-  if (in.deadline_misses - window_start_misses_ > cfg_.deadline_miss_limit) deadline_tripped_ = true;
+  if (!window_over_ && in.deadline_misses - window_start_misses_ > cfg_.deadline_miss_limit) {
+    window_over_ = true;
+    ++out_.deadline_bursts;
+    if (++burst_streak_ >= cfg_.deadline_land_windows) deadline_tripped_ = true;
+  }
   if (in.now_ns - window_start_ns_ >= window_ns) {
+    if (!window_over_) burst_streak_ = 0;
     window_start_ns_ = in.now_ns;
     window_start_misses_ = in.deadline_misses;
+    window_over_ = false;
   }
 }
 

@@ -58,6 +58,8 @@ flight::Config flight_config_from_section(const Section& s) {
   c.deadline_miss_limit =
       static_cast<std::uint32_t>(s.integer("deadline_miss_limit", c.deadline_miss_limit, Range{0, 100000}));
   c.deadline_window_s = s.number("deadline_window_s", c.deadline_window_s, Range{0.01, 600});
+  c.deadline_land_windows =
+      static_cast<std::uint32_t>(s.integer("deadline_land_windows", c.deadline_land_windows, Range{1, 600}));
   c.ahrs_hold_ms = s.number("ahrs_hold_ms", c.ahrs_hold_ms, Range{1, 60000});
   c.ahrs_land_ms = s.number("ahrs_land_ms", c.ahrs_land_ms, Range{1, 60000});
   if (c.ahrs_land_ms <= c.ahrs_hold_ms) {

@@ -334,7 +334,8 @@ int run(int argc, char** argv) {
         "  \"can\": {\"rx_malformed\": " + std::to_string(rx.malformed()) + ", \"rx_foreign\": " +
         std::to_string(foreign) + ", \"rx_incomplete\": " + std::to_string(rx.incomplete) + "},\n";
     const std::string with_ahrs =
-        inputs + "  \"ahrs_late_events\": " + std::to_string(last.ahrs_late_events) + ",\n";
+        inputs + "  \"ahrs_late_events\": " + std::to_string(last.ahrs_late_events) + ",\n" +
+        "  \"deadline_bursts\": " + std::to_string(last.deadline_bursts) + ",\n";
     write_stats(cfg.stats_file, monitors, can_if, mm, last.state, with_ahrs, mono_now_ns() - start_ns);
   }
   spdlog::info("stopped in state {}; {} stop commands sent", flight::to_string(last.state), can_if.stops_sent());

@@ -676,7 +676,7 @@ TEST(FlightConfig, AhrsLimitsMustRise) {
   EXPECT_THROW(StateMachine{c}, std::invalid_argument);
 }
 
-TEST_F(FlightTest, DeadlineMissesAboveLimitInWindowLand) {
+TEST_F(FlightTest, DeadlineMissBurstsInConsecutiveWindowsLand) {
   to_mission();
   auto in = good();
   in.deadline_misses = 0;
@@ -684,10 +684,58 @@ TEST_F(FlightTest, DeadlineMissesAboveLimitInWindowLand) {
   in.deadline_misses = 5;  // the limit: allowed
   run(in, 100 * kMs);
   EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().deadline_bursts, 0u);
+  // Window 1: a burst (6 > 5), then windows 2 and 3 each with one: LAND on the third.
+  for (int w = 1; w <= 3; ++w) {
+    in.deadline_misses += 6;
+    run(in, 100 * kMs);
+    EXPECT_EQ(sm.output().deadline_bursts, static_cast<std::uint32_t>(w));
+    if (w < 3) {
+      EXPECT_EQ(sm.output().state, State::kMission) << "burst " << w << " is a warning only";
+      run(in, 1000 * kMs);  // the window ends
+    }
+  }
+  EXPECT_EQ(sm.output().state, State::kLand);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kDeadlineMisses);
+  EXPECT_EQ(sm.output().last.reason, Reason::kDeadlineMisses);
+}
+
+TEST_F(FlightTest, ADeadlineMissBurstFromOneStallIsAWarningOnly) {
+  // One stall of every thread: a dozen misses at once, then a quiet window resets the streak.
+  to_mission();
+  auto in = good();
+  run(in);
+  in.deadline_misses = 12;
+  run(in, 100 * kMs);
+  run(in, 1000 * kMs);
+  run(in, 1000 * kMs);  // a quiet window
+  in.deadline_misses = 24;
+  run(in, 100 * kMs);
+  run(in, 1000 * kMs);
+  in.deadline_misses = 36;
+  run(in, 100 * kMs);
+  EXPECT_EQ(sm.output().state, State::kMission);
+  EXPECT_EQ(sm.output().deadline_bursts, 3u);
+  EXPECT_EQ(sm.output().failsafe, Failsafe::kNone);
+}
+
+class FlightLandOnFirstBurst : public FlightTest {
+ protected:
+  static Config first_burst() {
+    Config c;
+    c.deadline_land_windows = 1;
+    return c;
+  }
+  FlightLandOnFirstBurst() : FlightTest(first_burst()) {}
+};
+
+TEST_F(FlightLandOnFirstBurst, OneWindowLandsWhenConfigured) {
+  to_mission();
+  auto in = good();
+  run(in);
   in.deadline_misses = 6;
   run(in, 100 * kMs);
   EXPECT_EQ(sm.output().state, State::kLand);
-  EXPECT_EQ(sm.output().failsafe, Failsafe::kDeadlineMisses);
   EXPECT_EQ(sm.output().last.reason, Reason::kDeadlineMisses);
 }
 

@@ -28,7 +28,9 @@
 //   motors mode (lfcd's own attitude loop), the AHRS offline -> nothing is controllable:
 //     DISARMED, motors stopped;
 //   an ESC offline or unhealthy in flight -> LAND or stop, as configured (esc_failure_action);
-//   deadline misses above deadline_miss_limit within deadline_window_s -> LAND;
+//   deadline misses above deadline_miss_limit within a deadline_window_s window: a warning and a
+//     counter (Output::deadline_bursts); in deadline_land_windows consecutive windows -> LAND
+//     (one stall of every thread is a burst in one or two windows; sustained overload is not);
 //   the geofence box breached -> HOLD at the fence point for geofence_hold_s, then LAND.
 //
 // Frames and units: world W is ENU (z up), metres, seconds, nanoseconds of CLOCK_MONOTONIC.
@@ -160,8 +162,9 @@ struct Config {
   double fc_lost_ms = 3000.0;    ///< and NodeStatus silent too -> motors stopped
   // Failures.
   EscFailureAction esc_failure_action = EscFailureAction::kLand;
-  std::uint32_t deadline_miss_limit = 5;  ///< more than this many in the window -> LAND
+  std::uint32_t deadline_miss_limit = 5;  ///< more than this many in a window: a burst
   double deadline_window_s = 1.0;
+  std::uint32_t deadline_land_windows = 3;  ///< bursts in this many consecutive windows -> LAND
   // Geofence box in W (m); hold at the fence for geofence_hold_s, then land.
   Eigen::Vector3d geofence_min_W_m{-3.0, -3.0, -0.5};
   Eigen::Vector3d geofence_max_W_m{3.0, 3.0, 2.5};
@@ -210,6 +213,8 @@ struct Output {
   /// many times it became so since start.
   bool ahrs_late = false;
   std::uint32_t ahrs_late_events = 0;
+  /// Windows with more than deadline_miss_limit misses since start (each a warning).
+  std::uint32_t deadline_bursts = 0;
 };
 
 /// The answer to a command: accepted (with the transition it caused) or rejected with why.
@@ -254,6 +259,8 @@ class StateMachine {
   std::int64_t window_start_ns_ = -1;
   std::uint64_t window_start_misses_ = 0;
   bool deadline_tripped_ = false;
+  bool window_over_ = false;          ///< the current window has had its burst
+  std::uint32_t burst_streak_ = 0;    ///< consecutive windows with a burst
   Action saved_action_ = Action::kTrack;  ///< restored when stale mocap recovers
   Failsafe saved_failsafe_ = Failsafe::kNone;
 };

@@ -56,6 +56,7 @@ struct ReferenceState {
   flight::Reason last_reason = flight::Reason::kNone;
   std::uint32_t transitions = 0;
   std::uint32_t ahrs_late_events = 0;  ///< attitude mode: times the FC's ahrs.Solution became late
+  std::uint32_t deadline_bursts = 0;   ///< windows with more deadline misses than the limit
   Arr3 pos_W_m{};   ///< reference r (LFC output in MISSION)
   Arr3 vel_W_mps{};
   Arr3 acc_W_mps2{};

@@ -193,6 +193,7 @@ void ReferenceGenerator::build_reference(const flight::Output& o, const MocapSta
   ref_.last_reason = o.last.reason;
   ref_.transitions = o.transitions;
   ref_.ahrs_late_events = o.ahrs_late_events;
+  ref_.deadline_bursts = o.deadline_bursts;
   ref_.pos_W_m = arr(r);
   ref_.vel_W_mps = arr(rv);
   ref_.acc_W_mps2 = arr(ra);
