@@ -31,14 +31,21 @@ CanBackend parse_can_backend(const std::string& text) {
   throw std::invalid_argument("CAN backend '" + text + "' is not one of: socketcan, memory");
 }
 
+namespace {
+/// `key`'s value must be above `other`'s (or equal, with or_equal): else an error naming both.
+void require_above(const Section& s, const char* key, double value, const char* other, double other_value,
+                   bool or_equal = false) {
+  if (or_equal ? value >= other_value : value > other_value) return;
+  throw s.error(key, std::string(or_equal ? "must be at least " : "must be greater than ") + other + " (" +
+                         std::to_string(static_cast<int>(other_value)) + ")");
+}
+}  // namespace
+
 flight::Config flight_config_from_section(const Section& s) {
   flight::Config c;
   c.mocap_stale_ms = s.number("mocap_stale_ms", c.mocap_stale_ms, Range{1, 10000});
   c.mocap_lost_ms = s.number("mocap_lost_ms", c.mocap_lost_ms, Range{1, 10000});
-  if (c.mocap_lost_ms <= c.mocap_stale_ms) {
-    throw s.error("mocap_lost_ms", "must be greater than mocap_stale_ms (" +
-                                       std::to_string(static_cast<int>(c.mocap_stale_ms)) + ")");
-  }
+  require_above(s, "mocap_lost_ms", c.mocap_lost_ms, "mocap_stale_ms", c.mocap_stale_ms);
   c.mocap_min_rate_hz = s.number("mocap_min_rate_hz", c.mocap_min_rate_hz, Range{1, 1000});
   c.mocap_max_rate_hz = s.number("mocap_max_rate_hz", c.mocap_max_rate_hz, Range{1, 1000});
   if (c.mocap_max_rate_hz <= c.mocap_min_rate_hz) {
@@ -62,14 +69,9 @@ flight::Config flight_config_from_section(const Section& s) {
       static_cast<std::uint32_t>(s.integer("deadline_land_windows", c.deadline_land_windows, Range{1, 600}));
   c.ahrs_hold_ms = s.number("ahrs_hold_ms", c.ahrs_hold_ms, Range{1, 60000});
   c.ahrs_land_ms = s.number("ahrs_land_ms", c.ahrs_land_ms, Range{1, 60000});
-  if (c.ahrs_land_ms <= c.ahrs_hold_ms) {
-    throw s.error("ahrs_land_ms", "must be greater than ahrs_hold_ms (" +
-                                      std::to_string(static_cast<int>(c.ahrs_hold_ms)) + ")");
-  }
+  require_above(s, "ahrs_land_ms", c.ahrs_land_ms, "ahrs_hold_ms", c.ahrs_hold_ms);
   c.fc_lost_ms = s.number("fc_lost_ms", c.fc_lost_ms, Range{1, 600000});
-  if (c.fc_lost_ms < c.ahrs_land_ms) {
-    throw s.error("fc_lost_ms", "must be at least ahrs_land_ms (" + std::to_string(static_cast<int>(c.ahrs_land_ms)) + ")");
-  }
+  require_above(s, "fc_lost_ms", c.fc_lost_ms, "ahrs_land_ms", c.ahrs_land_ms, true);
   if (s.has("geofence")) {
     const Section g = s.section("geofence");
     c.geofence_min_W_m = vec3(g.numbers<3>("min_m", Range{-1000, 1000}));

@@ -91,11 +91,6 @@ TEST(LinkWatch, CanLinksStayUnknownUntilTheCanThreadRan) {
   EXPECT_TRUE(ev.empty());
 }
 
-}  // namespace
-}  // namespace lfc::lfcd
-
-namespace lfc::lfcd {
-namespace {
 
 // The same view as the state machine's (judge_bus): a CAN report too old to vouch for anything
 // (the CAN thread stalled) reports the flight controller and the ESCs offline.
@@ -112,11 +107,6 @@ TEST(LinkWatch, StaleCanReportVouchesForNothing) {
   EXPECT_EQ(ev[1].text, "CAN: ESCs offline (4 of 4 reporting)");
 }
 
-}  // namespace
-}  // namespace lfc::lfcd
-
-namespace lfc::lfcd {
-namespace {
 
 // Attitude mode's graded rule starts with a warning: a flight controller whose NodeStatus is
 // current but whose ahrs.Solution is late is named as late, not offline, with the age at the
@@ -149,11 +139,6 @@ TEST(LinkWatch, LateAhrsFromALiveFlightControllerIsReportedAsLate) {
   EXPECT_EQ(ev[0].text, "CAN: flight controller offline (ahrs.Solution 3200 ms old)");
 }
 
-}  // namespace
-}  // namespace lfc::lfcd
-
-namespace lfc::lfcd {
-namespace {
 
 // The supervisor reads its clock, then the mocap state: a sample that arrived in between is
 // newer than "now". It is fresh, not lost ("mocap lost: no sample for -0 ms" was logged).
