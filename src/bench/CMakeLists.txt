@@ -2,7 +2,7 @@
 # DDS or threads (histograms, cyclictest's output, child processes, the report) so unit tests
 # link only those; the executable adds the DDS hop and the RT-loop probes.
 add_library(lfc_bench_core STATIC
-  histogram.cpp
+  us_histogram.cpp
   process.cpp
   cyclictest.cpp
   report.cpp

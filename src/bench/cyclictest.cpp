@@ -29,7 +29,7 @@ bool tagged_number(const std::string& line, const std::string& tag, std::uint64_
 }
 }  // namespace
 
-void parse_cyclictest_histogram(const std::string& path, UsHistogram& into) {
+void parse_cyclictest_us_histogram(const std::string& path, UsHistogram& into) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cyclictest histogram " + path + ": cannot open (did cyclictest run?)");
   UsHistogram h(into.limit_us());

@@ -8,7 +8,7 @@
 // run under the same power-management settings. -m: memory locked, as RtThread does.
 // Not RT-safe; orchestrator thread only.
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 #include "process.hpp"
 
 #include <memory>
@@ -33,6 +33,6 @@ std::unique_ptr<Child> start_cyclictest(const CyclictestSpec& spec);
 /// Parses a cyclictest --histfile (bucket lines "US COUNT", "# Max Latencies: N",
 /// "# Histogram Overflows: N") into `into`. Throws std::runtime_error naming the file and line
 /// when it is missing or malformed, or holds no sample.
-void parse_cyclictest_histogram(const std::string& path, UsHistogram& into);
+void parse_cyclictest_us_histogram(const std::string& path, UsHistogram& into);
 
 }  // namespace lfc::bench

@@ -14,7 +14,7 @@
 // Threading: the subscriber owns one thread (SCHED_FIFO at the mocap thread's priority); its
 // histogram is read after stop(). Nothing here is used inside lfcd.
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 
 #include "lfc/dds/entities.hpp"
 

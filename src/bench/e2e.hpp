@@ -17,7 +17,7 @@
 //
 // Threading: CanStamper owns one receiving thread; stamps are read after stop().
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 #include "process.hpp"
 #include "report.hpp"
 #include "stages.hpp"

@@ -318,7 +318,7 @@ int run(const Options& opt) {
         throw std::runtime_error("cyclictest for " + probes[i]->name + " ended with " + describe_status(*st) +
                                  " (needs root or CAP_SYS_NICE for SCHED_FIFO)");
       }
-      parse_cyclictest_histogram(files[i], probes[i]->cyclictest_hist);
+      parse_cyclictest_us_histogram(files[i], probes[i]->cyclictest_hist);
       std::filesystem::remove(files[i]);
     }
   }

@@ -13,7 +13,7 @@
 // where P = {count, overflows, p50_us, p99_us, p999_us, max_us, mean_us} (null when not run).
 // Goals are information: pass is true/false, or null when the figure was not measured.
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 
 #include <cstdint>
 #include <optional>

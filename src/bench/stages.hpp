@@ -20,7 +20,7 @@
 // moved onto CLOCK_REALTIME with the offset lfcd wrote next to each record.
 // Not RT-safe (allocates); the orchestrator calls these after the run.
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 
 #include <array>
 #include <cstdint>

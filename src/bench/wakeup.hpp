@@ -8,7 +8,7 @@
 // Threading: run_slice() from the orchestrator thread; the histograms are written by the RT
 // threads and read after run_slice() returned (the threads are joined).
 
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 
 #include "lfc/rt/thread.hpp"
 

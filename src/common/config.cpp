@@ -14,13 +14,17 @@ std::string describe(const YAML::Node& node) {
   return "a mapping";
 }
 
+}  // namespace
+
 std::string format_number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
 
-}  // namespace
+std::string Range::text() const {
+  return std::string(min_open ? "(" : "[") + format_number(min) + ", " + format_number(max) + (max_open ? ")" : "]");
+}
 
 Section::Section(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
@@ -107,10 +111,7 @@ double Section::to_number(const YAML::Node& n, const std::string& key, Range ran
     throw ConfigError(where(n) + key + ": expected a number, got " + describe(n));
   }
   if (!std::isfinite(v)) throw ConfigError(where(n) + key + ": " + describe(n) + " is not a finite number");
-  if (v < range.min || v > range.max) {
-    throw ConfigError(where(n) + key + ": " + format_number(v) + " is out of range [" +
-                      format_number(range.min) + ", " + format_number(range.max) + "]");
-  }
+  if (!range.contains(v)) throw ConfigError(where(n) + key + ": " + format_number(v) + " is out of range " + range.text());
   return v;
 }
 

@@ -1,5 +1,7 @@
 #include "lfc/control/position_controller.hpp"
 
+#include "lfc/common/attitude.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -81,8 +83,10 @@ Status PositionController::update(const PositionSetpoint& sp, const Eigen::Vecto
   out_.u_p_W_mps2 = (thrust / mass_kg_) * z_B - g_W;
   out_.thrust_N = thrust;
   out_.q_WB_desired = Eigen::Quaterniond(R).normalized();
-  out_.roll_desired_rad = std::atan2(R(2, 1), R(2, 2));
-  out_.pitch_desired_rad = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+  const EulerZyx e = euler_zyx(R);
+  out_.roll_desired_rad = e.roll_rad;
+  out_.pitch_desired_rad = e.pitch_rad;
+  out_.yaw_desired_rad = e.yaw_rad;
   out_.tilt_limited = tilt_limited;
   out_.thrust_limited = thrust_limited;
   return Status::ok;

@@ -41,6 +41,8 @@ void fill_header(std_msgs::msg::Header& h, std::int64_t mono_ns, const std::stri
 }
 
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
+bool finite3(const geometry_msgs::msg::Point& p) { return finite3(eig(p)); }
+bool finite3(const geometry_msgs::msg::Vector3& v) { return finite3(eig(v)); }
 
 }  // namespace
 
@@ -106,23 +108,23 @@ const char* obstacles_from_msg(const lfc_msgs::msg::ObstacleArray& m, ObstacleSe
   };
   if (m.obstacles().size() > kMaxObstacles) return kTooMany;
   for (const auto& o : m.obstacles()) {
-    ObstacleState s;
+    Obstacle s;
     s.id = o.id();
-    s.pos_W_m = eig(o.position_m());
-    s.vel_W_mps = eig(o.velocity_mps());
+    s.pos_W_m = arr(eig(o.position_m()));
+    s.vel_W_mps = arr(eig(o.velocity_mps()));
     s.radius_m = o.radius_m();
     s.height_m = o.height_m();
     s.detection_radius_m = o.detection_radius_m();
-    s.zone_gain_mps = eig(o.zone_gain_mps());
-    s.zone_extent_m = eig(o.zone_extent_m());
+    s.zone_gain_mps = arr(eig(o.zone_gain_mps()));
+    s.zone_extent_m = arr(eig(o.zone_extent_m()));
     s.stamp_ns = realtime_to_mono_ns(from_time_msg(o.header().stamp()));
-    if (!finite3(s.pos_W_m) || !finite3(s.vel_W_mps)) return kBad[0];
+    if (!finite3(o.position_m()) || !finite3(o.velocity_mps())) return kBad[0];
     if (o.shape() > 1) return kBad[1];
     s.shape = static_cast<ObstacleShape>(o.shape());
     if (!std::isfinite(s.radius_m) || s.radius_m <= 0.0) return kBad[2];
     if (s.shape == ObstacleShape::Cylinder && (!std::isfinite(s.height_m) || s.height_m <= 0.0)) return kBad[3];
     if (!std::isfinite(s.detection_radius_m) || s.detection_radius_m < s.radius_m) return kBad[4];
-    if (!finite3(s.zone_gain_mps) || !finite3(s.zone_extent_m) || (s.zone_extent_m.array() <= 0.0).any()) {
+    if (!finite3(o.zone_gain_mps()) || !finite3(o.zone_extent_m()) || (eig(o.zone_extent_m()).array() <= 0.0).any()) {
       return kBad[5];
     }
     out.items[out.count++] = s;
@@ -134,18 +136,18 @@ void to_msg(const ObstacleSet& in, const std::string& frame_id, lfc_msgs::msg::O
   fill_header(m.header(), in.stamp_ns, frame_id);
   m.obstacles().resize(in.count);
   for (std::size_t i = 0; i < in.count; ++i) {
-    const ObstacleState& s = in.items[i];
+    const Obstacle& s = in.items[i];
     lfc_msgs::msg::Obstacle& o = m.obstacles()[i];
     fill_header(o.header(), s.stamp_ns, frame_id);
     o.id(s.id);
-    o.position_m(point(s.pos_W_m));
-    o.velocity_mps(vec(s.vel_W_mps));
+    o.position_m(point(lfc::eig(s.pos_W_m)));
+    o.velocity_mps(vec(lfc::eig(s.vel_W_mps)));
     o.shape(static_cast<std::uint8_t>(s.shape));
     o.radius_m(s.radius_m);
     o.height_m(s.height_m);
     o.detection_radius_m(s.detection_radius_m);
-    o.zone_gain_mps(vec(s.zone_gain_mps));
-    o.zone_extent_m(vec(s.zone_extent_m));
+    o.zone_gain_mps(vec(lfc::eig(s.zone_gain_mps)));
+    o.zone_extent_m(vec(lfc::eig(s.zone_extent_m)));
   }
 }
 
@@ -268,7 +270,7 @@ void to_msg(const HealthOut& in, lfc_msgs::msg::Health& m) {
   }
   m.escs().resize(std::min<std::size_t>(in.esc_count, in.escs.size()));
   for (std::size_t i = 0; i < m.escs().size(); ++i) {
-    const EscOut& e = in.escs[i];
+    const EscReport& e = in.escs[i];
     auto& o = m.escs()[i];
     o.esc_index(e.esc_index);
     o.error_count(e.error_count);
@@ -277,7 +279,7 @@ void to_msg(const HealthOut& in, lfc_msgs::msg::Health& m) {
     o.temperature_k(e.temperature_K);
     o.rpm(e.rpm);
     o.power_rating_pct(e.power_rating_pct);
-    o.age_s(e.age_s);
+    o.age_s(static_cast<double>(e.age_ns) * 1e-9);
     o.online(e.online);
   }
   auto& mo = m.mocap();

@@ -38,27 +38,12 @@ MocapConfig mocap_config_from_section(const Section& s) {
   c.stamp_mode = mode == "estimate_offset" ? StampMode::EstimateOffset
                  : mode == "receive_time"  ? StampMode::ReceiveTime
                                            : StampMode::Synced;
-  c.assumed_latency_ms = s.number("assumed_latency_ms", c.assumed_latency_ms, Range{0, 500});
-  c.offset_window_s = s.number("offset_window_s", c.offset_window_s, Range{0.1, 3600});
-  c.max_age_ms = s.number("max_age_ms", c.max_age_ms, Range{1, 5000});
-  c.max_future_ms = s.number("max_future_ms", c.max_future_ms, Range{0, 1000});
-  c.max_speed_mps = s.number("max_speed_mps", c.max_speed_mps, Range{0.1, 100});
-  c.max_jump_m = s.number("max_jump_m", c.max_jump_m, Range{0, 10});
-  c.reacquire_after_ms = s.number("reacquire_after_ms", c.reacquire_after_ms, Range{1, 10000});
   c.latency_compensation = s.boolean("latency_compensation", c.latency_compensation);
-  c.max_prediction_ms = s.number("max_prediction_ms", c.max_prediction_ms, Range{0, 500});
-  c.kf_accel_sigma_mps2 = s.number("kf_accel_sigma_mps2", c.kf_accel_sigma_mps2, Range{0.01, 1000});
-  c.kf_pos_sigma_m = s.number("kf_pos_sigma_m", c.kf_pos_sigma_m, Range{1e-6, 1});
-  c.rate_nominal_hz = s.number("rate_nominal_hz", c.rate_nominal_hz, Range{1, 2000});
-  c.rate_min_hz = s.number("rate_min_hz", c.rate_nominal_hz * 0.8, Range{0.1, 2000});
-  c.rate_max_hz = s.number("rate_max_hz", c.rate_nominal_hz * 1.2, Range{0.1, 4000});
-  c.rate_window_s = s.number("rate_window_s", c.rate_window_s, Range{0.1, 60});
-  c.max_quat_norm_error = s.number("max_quat_norm_error", c.max_quat_norm_error, Range{0.001, 0.9});
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    throw s.error("rate_min_hz", e.what());
-  }
+  config::read_numbers(s, c, MocapConfig::number_keys());
+  // The rate band defaults to +-20 % of the nominal rate.
+  if (!s.has("rate_min_hz")) c.rate_min_hz = c.rate_nominal_hz * 0.8;
+  if (!s.has("rate_max_hz")) c.rate_max_hz = c.rate_nominal_hz * 1.2;
+  config::validate_keys(s, [&] { c.validate(); });
   return c;
 }
 

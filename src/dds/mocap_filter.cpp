@@ -13,31 +13,43 @@ constexpr double kNsPerMs = 1e6;
 
 std::int64_t ms_to_ns(double ms) { return static_cast<std::int64_t>(std::llround(ms * kNsPerMs)); }
 
-void require(bool ok, const char* field, const std::string& rule) {
-  if (!ok) throw std::invalid_argument(std::string("mocap config: ") + field + " must be " + rule);
+void require(bool ok, const char* key, const std::string& rule) {
+  if (!ok) throw config::KeyError(key, "must be " + rule);
 }
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 }  // namespace
 
+const std::array<config::NumberKey<MocapConfig>, 15>& MocapConfig::number_keys() {
+  using config::Range;
+  using K = config::NumberKey<MocapConfig>;
+  static const std::array<K, 15> keys{{
+      {"assumed_latency_ms", &MocapConfig::assumed_latency_ms, Range{0, 500}},
+      {"offset_window_s", &MocapConfig::offset_window_s, Range{0.1, 3600}},
+      {"max_age_ms", &MocapConfig::max_age_ms, Range{1, 5000}},
+      {"max_future_ms", &MocapConfig::max_future_ms, Range{0, 1000}},
+      {"max_speed_mps", &MocapConfig::max_speed_mps, Range{0.1, 100}},
+      {"max_jump_m", &MocapConfig::max_jump_m, Range{0, 10}},
+      {"reacquire_after_ms", &MocapConfig::reacquire_after_ms, Range{1, 10000}},
+      {"max_prediction_ms", &MocapConfig::max_prediction_ms, Range{0, 500}},
+      {"kf_accel_sigma_mps2", &MocapConfig::kf_accel_sigma_mps2, Range{0.01, 1000}},
+      {"kf_pos_sigma_m", &MocapConfig::kf_pos_sigma_m, Range{1e-6, 1}},
+      {"rate_nominal_hz", &MocapConfig::rate_nominal_hz, Range{1, 2000}},
+      {"rate_min_hz", &MocapConfig::rate_min_hz, Range{0.1, 2000}},
+      {"rate_max_hz", &MocapConfig::rate_max_hz, Range{0.1, 4000}},
+      {"rate_window_s", &MocapConfig::rate_window_s, Range{0.1, 60}},
+      {"max_quat_norm_error", &MocapConfig::max_quat_norm_error, Range{0.001, 0.9}},
+  }};
+  return keys;
+}
+
 void MocapConfig::validate() const {
-  require(assumed_latency_ms >= 0.0 && assumed_latency_ms <= 500.0, "assumed_latency_ms", "in [0, 500]");
-  require(offset_window_s >= 0.1 && offset_window_s <= 3600.0, "offset_window_s", "in [0.1, 3600]");
-  require(max_age_ms > 0.0 && max_age_ms <= 5000.0, "max_age_ms", "in (0, 5000]");
-  require(max_future_ms >= 0.0 && max_future_ms <= 1000.0, "max_future_ms", "in [0, 1000]");
-  require(max_speed_mps > 0.0 && max_speed_mps <= 100.0, "max_speed_mps", "in (0, 100]");
-  require(max_jump_m >= 0.0 && max_jump_m <= 10.0, "max_jump_m", "in [0, 10]");
-  require(reacquire_after_ms > 0.0 && reacquire_after_ms <= 10000.0, "reacquire_after_ms", "in (0, 10000]");
-  require(max_prediction_ms >= 0.0 && max_prediction_ms <= 500.0, "max_prediction_ms", "in [0, 500]");
-  require(kf_accel_sigma_mps2 > 0.0 && kf_accel_sigma_mps2 <= 1000.0, "kf_accel_sigma_mps2", "in (0, 1000]");
-  require(kf_pos_sigma_m > 0.0 && kf_pos_sigma_m <= 1.0, "kf_pos_sigma_m", "in (0, 1]");
-  require(rate_nominal_hz > 0.0 && rate_nominal_hz <= 2000.0, "rate_nominal_hz", "in (0, 2000]");
-  require(rate_min_hz > 0.0 && rate_min_hz <= rate_nominal_hz, "rate_min_hz", "in (0, rate_nominal_hz]");
-  require(rate_max_hz >= rate_nominal_hz && rate_max_hz <= 4000.0, "rate_max_hz", "in [rate_nominal_hz, 4000]");
-  require(rate_window_s >= 0.1 && rate_window_s <= 60.0, "rate_window_s", "in [0.1, 60]");
-  require(rate_max_hz * rate_window_s < 1000.0, "rate_max_hz * rate_window_s", "below 1000 (the monitor keeps 1024 stamps)");
-  require(max_quat_norm_error > 0.0 && max_quat_norm_error < 1.0, "max_quat_norm_error", "in (0, 1)");
+  config::check_numbers(*this, number_keys());
+  require(rate_min_hz <= rate_nominal_hz, "rate_min_hz", "at most rate_nominal_hz");
+  require(rate_max_hz >= rate_nominal_hz, "rate_max_hz", "at least rate_nominal_hz");
+  require(rate_max_hz * rate_window_s < 1000.0, "rate_window_s",
+          "such that rate_max_hz * rate_window_s is below 1000 (the monitor keeps 1024 stamps)");
 }
 
 void ned_to_enu(const Eigen::Vector3d& p_ned, const Eigen::Quaterniond& q_ned_frd,
@@ -260,7 +272,7 @@ MocapProcessor::MocapProcessor(const MocapConfig& cfg)
       kf_(cfg.kf_accel_sigma_mps2, cfg.kf_pos_sigma_m),
       rate_(cfg.rate_min_hz, cfg.rate_max_hz, cfg.rate_window_s) {}
 
-MocapVerdict MocapProcessor::process(const RawPose& raw, MocapSample& out) noexcept {
+MocapVerdict MocapProcessor::process(const RawPose& raw, MocapState& out) noexcept {
   if (rate_.record(raw.receive_mono_ns)) rate_changed_ = true;
 
   Eigen::Vector3d pos = raw.pos_m;
@@ -283,25 +295,30 @@ MocapVerdict MocapProcessor::process(const RawPose& raw, MocapSample& out) noexc
     kf_.update(pos, capture_ns);
   }
 
-  out.measured_pos_W_m = pos;
-  out.q_WB = q.normalized();
-  out.vel_W_mps = kf_.vel_W_mps();
+  // The math is Eigen; the sample leaves in lfc's value form (values.hpp), converted here once.
+  const Eigen::Vector3d vel = kf_.vel_W_mps();
+  out.measured_pos_W_m = arr(pos);
+  out.q_WB = arrq(q.normalized());
+  out.vel_W_mps = arr(vel);
   out.vel_valid = kf_.updates() >= 1;
   out.capture_stamp_ns = capture_ns;
-  out.capture_realtime_ns = raw.capture_realtime_ns;
-  out.receive_stamp_ns = raw.receive_mono_ns;
+  out.sent_realtime_ns = raw.capture_realtime_ns;
+  out.receive_ns = raw.receive_mono_ns;
   const std::int64_t age_ns = raw.receive_mono_ns - capture_ns;
   out.age_s = static_cast<double>(age_ns) / kNsPerS;
   // The filtered position at the capture instant, then forward by the age (capped) when the
   // velocity is known: the pose the vehicle has now, not the one the cameras saw.
-  out.pos_W_m = kf_.pos_W_m();
+  Eigen::Vector3d p = kf_.pos_W_m();
   out.valid_at_ns = capture_ns;
   if (cfg_.latency_compensation && out.vel_valid && age_ns > 0) {
     const std::int64_t horizon_ns = std::min(age_ns, ms_to_ns(cfg_.max_prediction_ms));
-    out.pos_W_m += out.vel_W_mps * (static_cast<double>(horizon_ns) / kNsPerS);
+    p += vel * (static_cast<double>(horizon_ns) / kNsPerS);
     out.valid_at_ns = capture_ns + horizon_ns;
   }
+  out.pos_W_m = arr(p);
   out.seq = ++seq_;
+  out.rate_hz = rate_.stats(raw.receive_mono_ns).rate_hz;
+  out.rejected = counters_.received.load(std::memory_order_relaxed) - counters_.accepted.load(std::memory_order_relaxed);
   last_capture_ns_ = capture_ns;
   last_latency_ms_ = static_cast<double>(age_ns) / kNsPerMs;
   return v;

@@ -23,7 +23,7 @@ MocapReader::~MocapReader() {
 
 void MocapReader::wake() noexcept { wake_.set_trigger_value(true); }
 
-MocapReader::Result MocapReader::wait_and_take(std::int64_t timeout_ns, MocapSample& out) noexcept {
+MocapReader::Result MocapReader::wait_and_take(std::int64_t timeout_ns, MocapState& out) noexcept {
   Result r;
   active_.clear();
   const eprosima::fastrtps::Duration_t timeout(static_cast<std::int32_t>(timeout_ns / 1'000'000'000LL),

@@ -41,7 +41,7 @@ struct ObstacleInput::Body {
   Reader<geometry_msgs::msg::PoseStampedPubSubType> reader;
   MocapProcessor processor;
   geometry_msgs::msg::PoseStamped msg;
-  MocapSample last;
+  MocapState last;
   bool have = false;
 };
 
@@ -74,7 +74,7 @@ bool ObstacleInput::poll(ObstacleSet& out, std::int64_t now_mono_ns) {
   }
   for (auto& b : bodies_) {
     while (b->reader.take(b->msg, info)) {
-      MocapSample s;
+      MocapState s;
       if (b->processor.process(raw_pose_from_msg(b->msg, lfc::mono_now_ns(), lfc::realtime_now_ns()), s) ==
           MocapVerdict::Accepted) {
         b->last = s;
@@ -87,7 +87,7 @@ bool ObstacleInput::poll(ObstacleSet& out, std::int64_t now_mono_ns) {
   for (const auto& b : bodies_) {
     const bool fresh = b->have && static_cast<double>(now_mono_ns - b->last.capture_stamp_ns) <= cfg_.max_age_ms * 1e6;
     if (!fresh || out.count >= out.items.size()) continue;
-    ObstacleState o = b->cfg.shape;
+    Obstacle o = b->cfg.shape;
     o.pos_W_m = b->last.pos_W_m;
     o.vel_W_mps = b->last.vel_W_mps;
     o.stamp_ns = b->last.capture_stamp_ns;

@@ -10,6 +10,24 @@ target_include_directories(lfc_lfcd_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(lfc_lfcd_core PUBLIC lfc::common lfc::flight)
 lfc_target_warnings(lfc_lfcd_core)
 
+# The pure stages of the four RT threads (src/lfcd/threads/<thread>/*_stage.*): what each
+# thread computes, as step(inputs, now) -> outputs, with no thread, buffer, clock or DDS. Their
+# unit tests (tests/lfcd/test_*_stage.cpp) drive them directly. (They take DaemonConfig, whose
+# dds part names the DDS adapters' config types: hence lfc::dds, for headers only.)
+if(TARGET lfc::can AND TARGET lfc::scenario AND TARGET lfc::dds)
+  add_library(lfc_lfcd_stages
+    threads/reference_generator/reference_stage.cpp
+    threads/position_loop/position_stage.cpp
+    threads/can_interface/output_stage.cpp
+    threads/can_interface/bus_health_stage.cpp
+  )
+  add_library(lfc::lfcd_stages ALIAS lfc_lfcd_stages)
+  target_include_directories(lfc_lfcd_stages PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(lfc_lfcd_stages PUBLIC lfc::lfcd_core lfc::flight lfc::control lfc::guidance lfc::model
+                                               lfc::scenario lfc::can lfc::dds)
+  lfc_target_warnings(lfc_lfcd_stages)
+endif()
+
 # The daemon: its threads (src/lfcd/threads/<stage>/), its non-RT I/O (src/lfcd/io/) and the
 # composition root (main.cpp). Needs every I/O component.
 if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenario)
@@ -26,7 +44,7 @@ if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenar
   )
   add_library(lfc::lfcd ALIAS lfc_lfcd)
   target_include_directories(lfc_lfcd PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(lfc_lfcd PUBLIC lfc::lfcd_core lfc::rt lfc::dds lfc::can lfc::scenario lfc::control
+  target_link_libraries(lfc_lfcd PUBLIC lfc::lfcd_core lfc::lfcd_stages lfc::rt lfc::dds lfc::can lfc::scenario lfc::control
                                         lfc::guidance lfc::model spdlog::spdlog Threads::Threads)
   lfc_target_warnings(lfc_lfcd)
 

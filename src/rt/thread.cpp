@@ -216,6 +216,17 @@ RtThread::RtThread(ThreadConfig config, CycleBody body, Event* wake, const Clock
     throw std::invalid_argument("rt thread '" + config_.name + "': event mode needs an Event to wait on");
 }
 
+RtThread::RtThread(ThreadConfig config, WaitingBody body, const Clock& monitor_clock)
+    : config_(std::move(config)),
+      waiting_(std::move(body)),
+      wake_(nullptr),
+      monitor_((config_.validate(), config_.monitor_config()), monitor_clock) {
+  if (!waiting_.cycle || !waiting_.unblock)
+    throw std::invalid_argument("rt thread '" + config_.name + "': a waiting body needs cycle and unblock");
+  if (config_.mode != RunMode::kEvent)
+    throw std::invalid_argument("rt thread '" + config_.name + "': a body that waits for its input needs mode event");
+}
+
 RtThread::~RtThread() { stop(); }
 
 void RtThread::start() {
@@ -261,6 +272,7 @@ void RtThread::start() {
 void RtThread::stop() noexcept {
   if (!started_ || joined_) return;
   stop_.store(true, std::memory_order_release);
+  if (waiting_.unblock) waiting_.unblock();
   if (config_.mode == RunMode::kEvent && wake_ != nullptr) wake_->signal();
   ::pthread_join(thread_, nullptr);
   joined_ = true;
@@ -269,7 +281,9 @@ void RtThread::stop() noexcept {
 void* RtThread::entry(void* self) noexcept {
   auto* t = static_cast<RtThread*>(self);
   t->setup_on_thread(*t->setup_);  // after this, setup_ belongs to start() again
-  if (t->config_.mode == RunMode::kPeriodic) {
+  if (t->waiting_.cycle) {
+    t->run_waiting();
+  } else if (t->config_.mode == RunMode::kPeriodic) {
     t->run_periodic();
   } else {
     t->run_event();
@@ -354,6 +368,19 @@ void RtThread::run_event() noexcept {
       ctx.planned_ns = wait_start + timeout;
     }
     body_(ctx);
+    finish_cycle(ctx, 0);
+  }
+}
+
+void RtThread::run_waiting() noexcept {
+  const alloc_guard::RtSectionGuard rt_section;
+  const std::int64_t timeout = config_.effective_event_timeout_ns();
+  CycleContext ctx;
+  for (std::uint64_t index = 0; !stop_.load(std::memory_order_acquire); ++index) {
+    ctx = CycleContext{};
+    ctx.index = index;
+    waiting_.cycle(ctx, timeout);
+    if (stop_.load(std::memory_order_acquire)) break;  // woken by stop(): not a cycle
     finish_cycle(ctx, 0);
   }
 }

@@ -1,5 +1,6 @@
 #include "lfc/scenario/runner.hpp"
 
+#include "lfc/common/attitude.hpp"
 #include "lfc/model/mixer.hpp"
 
 #include <algorithm>
@@ -130,10 +131,8 @@ Summary Runner::run(std::ostream* csv) {
     sum.finite = sum.finite && finite(x.pos_W_m) && finite(x.vel_W_mps) && finite(x.q_WB.coeffs());
 
     if (csv != nullptr && k % kLogDivider == 0) {
-      const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
-      const double roll = std::atan2(R(2, 1), R(2, 2));
-      const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
-      const double yaw = std::atan2(R(1, 0), R(0, 0));
+      const EulerZyx e = euler_zyx(x.q_WB);
+      const double roll = e.roll_rad, pitch = e.pitch_rad, yaw = e.yaw_rad;
       line.clear();
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.3f", t);

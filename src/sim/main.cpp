@@ -291,17 +291,17 @@ int run(int argc, char** argv) {
       const auto& lfc_cfg = cfg.scenario.gains.lfc;
       for (std::size_t i = 0; i < cfg.scenario.obstacles.size() && i < lfc::dds::kMaxObstacles; ++i) {
         const lfc::guidance::ObstacleState o = cfg.scenario.obstacles[i].sample(t_s);
-        lfc::dds::ObstacleState& d = set.items[set.count++];
+        lfc::Obstacle& d = set.items[set.count++];
         d.id = static_cast<std::uint32_t>(i + 1);
-        d.pos_W_m = o.pos_W_m;
-        d.vel_W_mps = o.vel_W_mps;
+        d.pos_W_m = lfc::arr(o.pos_W_m);
+        d.vel_W_mps = lfc::arr(o.vel_W_mps);
         d.shape = o.shape == lfc::guidance::Shape::sphere ? lfc::dds::ObstacleShape::Sphere
                                                           : lfc::dds::ObstacleShape::Cylinder;
         d.radius_m = o.radius_m;
         d.height_m = std::isfinite(o.half_height_m) ? 2.0 * o.half_height_m : 100.0;
         d.detection_radius_m = o.zone_radius_m;
-        d.zone_gain_mps = lfc_cfg.field_amplitude_mps;
-        d.zone_extent_m = Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / lfc_cfg.zone_sigmas);
+        d.zone_gain_mps = lfc::arr(lfc_cfg.field_amplitude_mps);
+        d.zone_extent_m = lfc::arr(Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / lfc_cfg.zone_sigmas));
         d.stamp_ns = now_ns;
       }
       lfc::dds::to_msg(set, cfg.dds.world_frame_id, obstacle_msg);

@@ -101,9 +101,7 @@ void SimBus::send_ahrs(const VehicleSim& v, std::int64_t now_ns) noexcept {
   const model::QuadState& s = v.state();
   dronecan::AhrsSolution m;
   m.timestamp_usec = static_cast<std::uint64_t>((now_ns - start_ns_) / 1000);
-  // The ENU/FLU <-> NED/FRD map is an involution (both factors are half turns).
-  const auto q = dronecan::quat_ned_frd_to_enu_flu({s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), s.q_WB.w()});
-  for (int i = 0; i < 4; ++i) m.orientation_xyzw[static_cast<std::size_t>(i)] = static_cast<float>(q[static_cast<std::size_t>(i)]);
+  dronecan::set_attitude_ned_frd(m, {s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z()});
   const auto w = dronecan::vec_frd_to_flu({s.omega_B_radps.x(), s.omega_B_radps.y(), s.omega_B_radps.z()});
   for (int i = 0; i < 3; ++i) m.angular_velocity[static_cast<std::size_t>(i)] = static_cast<float>(w[static_cast<std::size_t>(i)]);
   // Specific force in B: R^T (a + g e_z), from the velocity change since the last solution.

@@ -1,6 +1,6 @@
 # Unit tests of the benchmark's arithmetic and parsers (label unit), and a short smoke run of
 # lfc-bench (label bench: not under the sanitizers) checking that every JSON field is produced.
-lfc_test(test_bench_core SOURCES test_histogram.cpp test_cyclictest.cpp test_report.cpp test_stages.cpp LIBS lfc::bench_core)
+lfc_test(test_bench_core SOURCES test_us_histogram.cpp test_cyclictest.cpp test_report.cpp test_stages.cpp LIBS lfc::bench_core)
 target_compile_definitions(test_bench_core PRIVATE LFC_BENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 if(TARGET lfc-bench)

@@ -13,7 +13,7 @@ const std::string kData = LFC_BENCH_TEST_DATA;
 std::string error_of(const std::string& path) {
   UsHistogram h(100);
   try {
-    parse_cyclictest_histogram(path, h);
+    parse_cyclictest_us_histogram(path, h);
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -22,7 +22,7 @@ std::string error_of(const std::string& path) {
 
 TEST(Cyclictest, ParsesBucketsOverflowsAndExactMax) {
   UsHistogram h(100);
-  parse_cyclictest_histogram(kData + "/cyclictest.hist", h);
+  parse_cyclictest_us_histogram(kData + "/cyclictest.hist", h);
   const Percentiles p = h.summary();
   EXPECT_EQ(p.count, 10U);  // 9 in buckets + 1 overflow
   EXPECT_EQ(p.overflows, 1U);

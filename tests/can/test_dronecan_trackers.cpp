@@ -48,19 +48,32 @@ TEST(EscStatusTracker, EscIsOfflineAfter1200ms) {
 }
 
 TEST(Frames, LevelNorthFacingNedAttitudeIsYaw90InEnu) {
-  const dc::QuatXyzw q = dc::quat_ned_frd_to_enu_flu({0, 0, 0, 1});
+  const lfc::Quat q = dc::quat_ned_frd_to_enu_flu({1, 0, 0, 0});  // w x y z
   const double s = std::numbers::sqrt2 / 2;
-  EXPECT_NEAR(q[0], 0, 1e-12);
   EXPECT_NEAR(q[1], 0, 1e-12);
-  EXPECT_NEAR(q[2], s, 1e-12);
+  EXPECT_NEAR(q[2], 0, 1e-12);
   EXPECT_NEAR(q[3], s, 1e-12);
+  EXPECT_NEAR(q[0], s, 1e-12);
 }
 
 TEST(Frames, EastFacingNedYawIsEnuIdentity) {
   // NED yaw +90 deg (facing east) about z down.
   const double s = std::numbers::sqrt2 / 2;
-  const dc::QuatXyzw q = dc::quat_ned_frd_to_enu_flu({0, 0, s, s});
-  EXPECT_NEAR(q[3], 1.0, 1e-12);
+  const lfc::Quat q = dc::quat_ned_frd_to_enu_flu({s, 0, 0, s});
+  EXPECT_NEAR(q[0], 1.0, 1e-12);
+}
+
+TEST(Frames, AhrsWireOrderIsReadAndWrittenOnlyAtTheCodec) {
+  // An ahrs.Solution facing east, level: x y z w on the wire; lfc's identity in ENU/FLU.
+  const double s = std::numbers::sqrt2 / 2;
+  dc::AhrsSolution m;
+  m.orientation_xyzw = {0.0F, 0.0F, static_cast<float>(s), static_cast<float>(s)};
+  const lfc::Quat q = dc::attitude_enu_flu(m);
+  EXPECT_NEAR(q[0], 1.0, 1e-6);
+  // Written back from a yaw of 90 deg in ENU (facing north): NED identity, w last on the wire.
+  dc::set_attitude_ned_frd(m, {s, 0, 0, s});
+  EXPECT_NEAR(m.orientation_xyzw[3], 1.0F, 1e-6F);
+  EXPECT_NEAR(m.orientation_xyzw[2], 0.0F, 1e-6F);
 }
 
 TEST(Frames, BodyVectorsFlipYAndZ) {

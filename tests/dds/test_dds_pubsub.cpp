@@ -302,7 +302,7 @@ TEST(Obstacles, ArrayAndMocapBodiesMergeAndBadArraysAreRejectedByName) {
   EXPECT_EQ(out.items[0].id, 7u);
   EXPECT_EQ(out.items[0].shape, ObstacleShape::Sphere);
   EXPECT_EQ(out.items[1].id, 101u);
-  EXPECT_EQ(out.items[1].pos_W_m, Eigen::Vector3d(1.75, 0, 1));
+  EXPECT_EQ(lfc::eig(out.items[1].pos_W_m), Eigen::Vector3d(1.75, 0, 1));
   EXPECT_EQ(out.items[1].detection_radius_m, 0.75);
   // A body not seen for longer than max_age_ms drops out.
   input.poll(out, lfc::mono_now_ns() + 2'000'000'000LL);

@@ -102,12 +102,12 @@ TEST(LfcTopic, PubPoseFeedsTheMocapReader) {
   MocapReader reader(p, "rt/vrpn_mocap/lfc_test/pose", MocapConfig{});
   Child pub(pub_args({"rt/vrpn_mocap/lfc_test/pose", "--pose", "1.5", "-2", "0.75", "--yaw-deg", "90", "--rate",
                       "100", "--count", "1000"}));
-  MocapSample s;
+  MocapState s;
   bool got = false;
   for (int i = 0; i < 100 && !got; ++i) got = reader.wait_and_take(100'000'000, s).status == MocapReader::Status::Sample;
   ASSERT_TRUE(got);
-  EXPECT_EQ(s.measured_pos_W_m, Eigen::Vector3d(1.5, -2, 0.75));
-  EXPECT_NEAR((s.q_WB * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);
+  EXPECT_EQ(eig(s.measured_pos_W_m), Eigen::Vector3d(1.5, -2, 0.75));
+  EXPECT_NEAR((eigq(s.q_WB) * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);
 }
 
 TEST(LfcTopic, PubCommandWaitsForTheAckAndReportsRejections) {

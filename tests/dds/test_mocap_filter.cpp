@@ -32,7 +32,7 @@ class MocapChain : public ::testing::Test {
   MocapVerdict feed(MocapProcessor& p, const Eigen::Vector3d& pos, std::int64_t t, std::int64_t lat = 5 * kMs) {
     return p.process(raw_at(pos, t, lat), out);
   }
-  MocapSample out;
+  MocapState out;
 };
 
 TEST_F(MocapChain, AcceptsAPlausibleStreamAndKeepsTheCaptureStamp) {
@@ -41,8 +41,8 @@ TEST_F(MocapChain, AcceptsAPlausibleStreamAndKeepsTheCaptureStamp) {
     ASSERT_EQ(feed(p, {0.01 * i, 0, 1}, kT0 + i * 10 * kMs), MocapVerdict::Accepted);
   }
   EXPECT_EQ(out.capture_stamp_ns, kT0 + 90 * kMs);
-  EXPECT_EQ(out.capture_realtime_ns, kT0 + 90 * kMs + kRealOffset);
-  EXPECT_EQ(out.receive_stamp_ns, kT0 + 95 * kMs);
+  EXPECT_EQ(out.sent_realtime_ns, kT0 + 90 * kMs + kRealOffset);
+  EXPECT_EQ(out.receive_ns, kT0 + 95 * kMs);
   EXPECT_NEAR(out.age_s, 0.005, 1e-9);
   EXPECT_EQ(out.seq, 10u);
   EXPECT_EQ(p.counters().accepted.load(), 10u);
@@ -100,7 +100,7 @@ TEST_F(MocapChain, RejectsImplausibleJumpsThenReacquiresAfterAGap) {
   // No accepted sample for longer than reacquire_after_ms: the new position is taken as truth.
   EXPECT_EQ(feed(p, {1.5, 0, 1}, kT0 + 300 * kMs), MocapVerdict::Accepted);
   EXPECT_FALSE(out.vel_valid) << "the velocity filter restarts on re-acquisition";
-  EXPECT_NEAR(out.pos_W_m.x(), 1.5, 1e-12);
+  EXPECT_NEAR(out.pos_W_m[0], 1.5, 1e-12);
 }
 
 TEST_F(MocapChain, ConvertsNedFrdInputToEnuFlu) {
@@ -110,11 +110,11 @@ TEST_F(MocapChain, ConvertsNedFrdInputToEnuFlu) {
   // Body FRD yawed 90 deg (nose east) in NED: rotation about +z_NED (down) by +90 deg.
   r.q = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
   ASSERT_EQ(p.process(r, out), MocapVerdict::Accepted);
-  EXPECT_NEAR(out.measured_pos_W_m.x(), 2.0, 1e-12);  // east
-  EXPECT_NEAR(out.measured_pos_W_m.y(), 1.0, 1e-12);  // north
-  EXPECT_NEAR(out.measured_pos_W_m.z(), 3.0, 1e-12);  // up
+  EXPECT_NEAR(out.measured_pos_W_m[0], 2.0, 1e-12);  // east
+  EXPECT_NEAR(out.measured_pos_W_m[1], 1.0, 1e-12);  // north
+  EXPECT_NEAR(out.measured_pos_W_m[2], 3.0, 1e-12);  // up
   // Nose east in ENU: body x maps to world +x; body up (FLU z) to world +z.
-  const Eigen::Matrix3d R = out.q_WB.toRotationMatrix();
+  const Eigen::Matrix3d R = eigq(out.q_WB).toRotationMatrix();
   EXPECT_NEAR((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((R * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12);
   // Body FLU y (left) of a vehicle facing east points north = world +y.
@@ -143,8 +143,8 @@ TEST_F(MocapChain, LatencyCompensationPredictsAConstantVelocityMotionToTheReceiv
   MocapConfig off_cfg = cfg;
   off_cfg.latency_compensation = false;
   MocapProcessor without(off_cfg);
-  MocapSample a;
-  MocapSample b;
+  MocapState a;
+  MocapState b;
   for (int i = 0; i < 200; ++i) {
     const std::int64_t t = kT0 + i * 10 * kMs;
     const Eigen::Vector3d pos = p0 + v * (static_cast<double>(t - kT0) * 1e-9);
@@ -152,11 +152,11 @@ TEST_F(MocapChain, LatencyCompensationPredictsAConstantVelocityMotionToTheReceiv
     ASSERT_EQ(without.process(raw_at(pos, t, latency), b), MocapVerdict::Accepted);
   }
   // THEN the compensated position is where the body is at the receive instant
-  const Eigen::Vector3d truth_now = p0 + v * (static_cast<double>(a.receive_stamp_ns - kT0) * 1e-9);
-  EXPECT_EQ(a.valid_at_ns, a.receive_stamp_ns);
-  EXPECT_LT((a.pos_W_m - truth_now).norm(), 1e-3);
+  const Eigen::Vector3d truth_now = p0 + v * (static_cast<double>(a.receive_ns - kT0) * 1e-9);
+  EXPECT_EQ(a.valid_at_ns, a.receive_ns);
+  EXPECT_LT((eig(a.pos_W_m) - truth_now).norm(), 1e-3);
   // AND without compensation it lags by v * latency
-  EXPECT_NEAR((truth_now - b.pos_W_m).norm(), v.norm() * 0.020, 1e-3);
+  EXPECT_NEAR((truth_now - eig(b.pos_W_m)).norm(), v.norm() * 0.020, 1e-3);
   EXPECT_EQ(b.valid_at_ns, b.capture_stamp_ns);
 }
 
@@ -170,7 +170,7 @@ TEST_F(MocapChain, PredictionHorizonIsCapped) {
     ASSERT_EQ(feed(p, v * (static_cast<double>(t - kT0) * 1e-9), t, 40 * kMs), MocapVerdict::Accepted);
   }
   EXPECT_EQ(out.valid_at_ns - out.capture_stamp_ns, 10 * kMs);
-  EXPECT_NEAR(out.pos_W_m.x() - out.measured_pos_W_m.x(), 0.010, 1e-3);
+  EXPECT_NEAR(out.pos_W_m[0] - out.measured_pos_W_m[0], 0.010, 1e-3);
 }
 
 TEST(StampMapper, ModesMapCaptureStampsToMonotonic) {
@@ -261,6 +261,51 @@ TEST(MocapConfigFromYaml, ReadsKeysWithUnitsAndRejectsBadValues) {
   EXPECT_THROW((void)DdsConfig::from_section(typo.section("dds")), lfc::config::ConfigError);
   const auto topic = lfc::config::Section::load_string("dds:\n  mocap:\n    topic: /vrpn/pose\n", "t.yaml");
   EXPECT_THROW((void)DdsConfig::from_section(topic.section("dds")), lfc::config::ConfigError);
+}
+
+// One (key, range) table: every key's just-outside value is refused the same way by loading and
+// by validate(), and the error names that key.
+TEST(MocapConfigKeys, LoadingAndValidateShareOneRangeTable) {
+  for (const auto& k : MocapConfig::number_keys()) {
+    const double outside = k.range.max + (std::isfinite(k.range.max) ? 1.0 : 0.0);
+    MocapConfig c;
+    c.*k.field = outside;
+    try {
+      c.validate();
+      ADD_FAILURE() << k.key << " = " << outside << " passed validate()";
+    } catch (const lfc::config::KeyError& e) {
+      EXPECT_EQ(e.key(), k.key);
+    }
+    const std::string yaml = "dds:\n  mocap:\n    " + std::string(k.key) + ": " + std::to_string(outside) + "\n";
+    try {
+      (void)DdsConfig::from_section(lfc::config::Section::load_string(yaml, "k.yaml").section("dds"));
+      ADD_FAILURE() << k.key << " = " << outside << " was loaded";
+    } catch (const lfc::config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("dds.mocap." + std::string(k.key)), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(MocapConfigKeys, ACrossKeyRuleIsReportedAtTheKeyThatBreaksIt) {
+  const auto load_error = [](const std::string& body) {
+    try {
+      (void)DdsConfig::from_section(
+          lfc::config::Section::load_string("dds:\n  mocap:\n" + body, "x.yaml").section("dds"));
+    } catch (const lfc::config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  EXPECT_NE(load_error("    rate_max_hz: 90\n").find("dds.mocap.rate_max_hz: must be at least rate_nominal_hz"),
+            std::string::npos)
+      << load_error("    rate_max_hz: 90\n");
+  EXPECT_NE(load_error("    rate_min_hz: 150\n").find("dds.mocap.rate_min_hz: must be at most rate_nominal_hz"),
+            std::string::npos);
+  EXPECT_NE(load_error("    rate_window_s: 20\n").find("dds.mocap.rate_window_s"), std::string::npos);
+  // The range validate() used to allow, (0, 1), and the loader did not, [0.001, 0.9], is one now.
+  MocapConfig c;
+  c.max_quat_norm_error = 0.95;
+  EXPECT_THROW(c.validate(), lfc::config::KeyError);
 }
 
 }  // namespace

@@ -64,12 +64,12 @@ TEST_F(Fixture, WakesOnAPoseAndKeepsItsCaptureStamp) {
   const std::int64_t capture = lfc::realtime_now_ns() - 3 * kMs;
   to_msg(Eigen::Vector3d(0.5, -0.25, 1.0), Eigen::Quaterniond::Identity(), capture, "world", m);
   ASSERT_TRUE(w.write(m));
-  MocapSample s;
+  MocapState s;
   const auto r = reader.wait_and_take(2000 * kMs, s);
   ASSERT_EQ(r.status, MocapReader::Status::Sample);
   EXPECT_EQ(r.taken, 1);
-  EXPECT_EQ(s.capture_realtime_ns, capture);
-  EXPECT_EQ(s.measured_pos_W_m, Eigen::Vector3d(0.5, -0.25, 1.0));
+  EXPECT_EQ(s.sent_realtime_ns, capture);
+  EXPECT_EQ(eig(s.measured_pos_W_m), Eigen::Vector3d(0.5, -0.25, 1.0));
   EXPECT_GT(s.age_s, 0.003);
   EXPECT_LT(s.age_s, 0.5);
   EXPECT_EQ(reader.processor().counters().accepted.load(), 1u);
@@ -77,7 +77,7 @@ TEST_F(Fixture, WakesOnAPoseAndKeepsItsCaptureStamp) {
 
 TEST_F(Fixture, TimesOutWithoutDataAndReturnsWokenOnWake) {
   MocapReader reader(p, "rt/lfc_test/quiet/pose", cfg);
-  MocapSample s;
+  MocapState s;
   const std::int64_t t0 = lfc::mono_now_ns();
   EXPECT_EQ(reader.wait_and_take(50 * kMs, s).status, MocapReader::Status::Timeout);
   EXPECT_GE(lfc::mono_now_ns() - t0, 45 * kMs);
@@ -97,7 +97,7 @@ TEST_F(Fixture, NanPoseIsRejectedAndCounted) {
   to_msg(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 1), Eigen::Quaterniond::Identity(),
          lfc::realtime_now_ns(), "world", m);
   ASSERT_TRUE(w.write(m));
-  MocapSample s;
+  MocapState s;
   const auto r = reader.wait_and_take(2000 * kMs, s);
   EXPECT_EQ(r.status, MocapReader::Status::Rejected);
   EXPECT_EQ(r.verdict, MocapVerdict::Nan);
@@ -109,7 +109,7 @@ TEST_F(Fixture, PosesFromAnotherProcessArriveAtTheirRateWithoutHeapUseOnTheTakeP
   MocapReader reader(p, "rt/lfc_test/remote/pose", cfg);
   Child pub({LFC_TOPIC_BIN, "--domain", std::to_string(test_domain()), "pub", "rt/lfc_test/remote/pose", "--pose",
              "1", "2", "0.5", "--rate", "100", "--count", "3000"});
-  MocapSample s;
+  MocapState s;
   int samples = 0;
   // Warm-up: discovery and the first samples may allocate (history, string capacity).
   for (int i = 0; i < 500 && samples < 30; ++i) {
@@ -139,7 +139,7 @@ TEST_F(Fixture, PosesFromAnotherProcessArriveAtTheirRateWithoutHeapUseOnTheTakeP
   if (kHeapCounted) {
     EXPECT_EQ(t_allocations, 0u) << "heap allocations on the mocap thread's wait/take path";
   }
-  EXPECT_EQ(s.measured_pos_W_m, Eigen::Vector3d(1, 2, 0.5));
+  EXPECT_EQ(eig(s.measured_pos_W_m), Eigen::Vector3d(1, 2, 0.5));
   const auto st = reader.processor().status(lfc::mono_now_ns());
   EXPECT_GT(st.rate_hz, 60.0);
   EXPECT_LT(st.rate_hz, 140.0);

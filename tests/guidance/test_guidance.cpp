@@ -331,4 +331,26 @@ TEST(LfcConfig, BadValueNamesKeyAndRange) {
   EXPECT_EQ(error_of([&] { LfcGenerator g(c); }), "lfc: zone_sigmas: 0.1 is out of range [0.5, 10]");
 }
 
+// The edge from lfc's obstacle value (as rt/lfc/obstacles delivers it): a sphere must arrive
+// valid (lfcd once gave it a half height of 0, which valid() refuses, and so flew every sphere
+// from DDS as if it were not there), a cylinder with half its height.
+TEST(ObstacleEdge, SpheresAndCylindersFromTheValueFormAreValid) {
+  lfc::Obstacle v;
+  v.pos_W_m = {1.0, 0.0, 1.0};
+  v.shape = lfc::ObstacleShape::Sphere;
+  v.radius_m = 0.2;
+  v.detection_radius_m = 0.6;
+  const ObstacleState sphere = ObstacleState::from(v);
+  EXPECT_TRUE(sphere.valid());
+  EXPECT_EQ(sphere.shape, Shape::sphere);
+  EXPECT_NEAR(sphere.clearance_m(Eigen::Vector3d(1.0, 0.0, 2.0)), 0.8, 1e-12) << "above a sphere: spherical distance";
+  v.shape = lfc::ObstacleShape::Cylinder;
+  v.height_m = 2.0;
+  const ObstacleState cyl = ObstacleState::from(v);
+  EXPECT_TRUE(cyl.valid());
+  EXPECT_EQ(cyl.shape, Shape::cylinder);
+  EXPECT_DOUBLE_EQ(cyl.half_height_m, 1.0);
+  EXPECT_DOUBLE_EQ(cyl.zone_radius_m, 0.6);
+}
+
 }  // namespace

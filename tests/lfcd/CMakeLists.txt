@@ -3,6 +3,15 @@ lfc_test(test_lfcd_sd_notify SOURCES test_sd_notify.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_bus_freshness SOURCES test_bus_freshness.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_link_watch SOURCES test_link_watch.cpp LIBS lfc::lfcd_core)
 
+# One test file per RT thread's stage: the stage driven by hand, on the shipped configuration
+# (config/lfcd.yaml, loaded through lfc::lfcd for its mission and vehicle).
+if(TARGET lfc::lfcd)
+  lfc_test(test_lfcd_reference_stage SOURCES test_reference_stage.cpp LIBS lfc::lfcd)
+  lfc_test(test_lfcd_position_stage SOURCES test_position_stage.cpp LIBS lfc::lfcd)
+  lfc_test(test_lfcd_output_stage SOURCES test_output_stage.cpp LIBS lfc::lfcd)
+  lfc_test(test_lfcd_bus_health_stage SOURCES test_bus_health_stage.cpp LIBS lfc::lfcd)
+endif()
+
 # systemd units and networkd files: `systemd-analyze verify` on the service (ExecStart pointed
 # at a real executable), and every networkd Section.Key checked against systemd-networkd's table.
 if(TARGET lfcd)

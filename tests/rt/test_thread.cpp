@@ -356,3 +356,68 @@ TEST(RtThread, DefaultStackOfLibraryThreadsIsTheOneSet) {
   EXPECT_EQ(stack_of_new_thread(), 1024u * 1024u) << "a refused size changes nothing";
   ASSERT_TRUE(lfc::rt::set_default_thread_stack(before));
 }
+
+// A body that waits for its own input (the mocap thread's DDS WaitSet): the thread gets the same
+// set-up as every RT thread (here: its stack size and name), each wait that ends with input is a
+// cycle with the body's own planned time, and stop() unblocks a long wait at once.
+TEST(RtThread, AWaitingBodyGetsTheCommonSetUpAndStopUnblocksItsWait) {
+  ThreadConfig c;
+  c.name = "waiting";
+  c.mode = RunMode::kEvent;
+  c.period_ns = 10 * kMs;
+  c.event_timeout_ns = 30'000 * kMs;  // 30 s: stop() must not wait for it
+  c.stack_kib = 1536;
+  c.prefault_kib = 128;
+  c.lock_memory = false;
+  Event input;
+  std::atomic<std::size_t> stack_bytes{0};
+  std::atomic<bool> named{false};
+  std::atomic<std::uint64_t> with_input{0};
+  RtThread t(c, lfc::rt::WaitingBody{[&](CycleContext& ctx, std::int64_t timeout) {
+                                       if (ctx.index == 0) {
+                                         pthread_attr_t attr;
+                                         std::size_t size = 0;
+                                         if (pthread_getattr_np(pthread_self(), &attr) == 0) {
+                                           pthread_attr_getstacksize(&attr, &size);
+                                           pthread_attr_destroy(&attr);
+                                         }
+                                         stack_bytes.store(size);
+                                         char name[16] = {};
+                                         pthread_getname_np(pthread_self(), name, sizeof name);
+                                         named.store(std::string(name) == "waiting");
+                                       }
+                                       const std::int64_t start = lfc::mono_now_ns();
+                                       const auto r = input.wait_for(timeout, start);
+                                       ctx.woke_ns = lfc::mono_now_ns();
+                                       ctx.event_timeout = r != lfc::rt::WaitResult::kSignaled;
+                                       ctx.planned_ns = ctx.event_timeout ? start + timeout : input.last_signal_ns();
+                                       if (!ctx.event_timeout) with_input.fetch_add(1);
+                                     },
+                                     [&] { input.signal(); }});
+  t.start();
+  for (int i = 0; i < 3; ++i) {
+    const std::uint64_t before = with_input.load();
+    input.signal();
+    ASSERT_TRUE(wait_until([&] { return with_input.load() > before; }));
+  }
+  ASSERT_TRUE(wait_until([&] { return t.monitor().snapshot().cycles >= 3; }));
+  const auto stop_start = std::chrono::steady_clock::now();
+  t.stop();
+  const auto stop_took = std::chrono::steady_clock::now() - stop_start;
+  EXPECT_LT(stop_took, std::chrono::seconds(5)) << "stop() waited for the body's 30 s timeout";
+  EXPECT_EQ(t.monitor().snapshot().cycles, 3u) << "the wait stop() ended is not a cycle";
+  EXPECT_GE(stack_bytes.load(), 1536u * 1024u);
+  EXPECT_LT(stack_bytes.load(), 2048u * 1024u);
+  EXPECT_TRUE(named.load());
+}
+
+TEST(RtThread, AWaitingBodyNeedsEventModeAndBothFunctions) {
+  ThreadConfig c;
+  c.name = "waiting";
+  c.mode = RunMode::kPeriodic;
+  const lfc::rt::WaitingBody body{[](CycleContext&, std::int64_t) {}, [] {}};
+  EXPECT_THROW((RtThread{c, body}), std::invalid_argument);
+  c.mode = RunMode::kEvent;
+  EXPECT_THROW((RtThread{c, lfc::rt::WaitingBody{[](CycleContext&, std::int64_t) {}, nullptr}}), std::invalid_argument);
+  EXPECT_NO_THROW((RtThread{c, body}));
+}

@@ -28,9 +28,43 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Allowed values of a number: [min, max], or open at a bound, e.g. (0, 5000] with min_open.
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  bool min_open = false;
+  bool max_open = false;
+
+  [[nodiscard]] bool contains(double v) const noexcept {
+    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+  }
+  /// "[0, 500]", "(0, 5000]", ...
+  [[nodiscard]] std::string text() const;
+};
+
+/// A value that breaks a rule of a configuration struct, naming the key it came from. Thrown by
+/// validate() functions; a loader turns it into the ConfigError at that key's line
+/// (Section::checked). what() is "key: reason".
+class KeyError : public std::invalid_argument {
+ public:
+  KeyError(std::string key, const std::string& reason)
+      : std::invalid_argument(key + ": " + reason), key_(std::move(key)), reason_(reason) {}
+  [[nodiscard]] const std::string& key() const noexcept { return key_; }
+  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string key_;
+  std::string reason_;
+};
+
+/// One number key of configuration struct T: its name in YAML (and in errors), the member it
+/// fills and its range. A struct's table of these is the one place its ranges are written:
+/// loading (read_numbers) and validate() (check_numbers) both use it.
+template <typename T>
+struct NumberKey {
+  const char* key;
+  double T::*field;
+  Range range;
 };
 
 /// A mapping in a YAML document, with the file and key path it came from.
@@ -98,6 +132,39 @@ class Section {
   std::string path_;
   std::shared_ptr<std::set<std::string>> used_;
 };
+
+/// Reads every key of `table` that `s` has into `c` (the others keep c's value), each checked
+/// against its range. Not RT-safe.
+template <typename T, std::size_t N>
+void read_numbers(const Section& s, T& c, const std::array<NumberKey<T>, N>& table) {
+  for (const NumberKey<T>& k : table) c.*k.field = s.number(k.key, c.*k.field, k.range);
+}
+
+/// Throws KeyError for the first member of `c` outside its range in `table`. Not RT-safe.
+template <typename T, std::size_t N>
+void check_numbers(const T& c, const std::array<NumberKey<T>, N>& table);
+
+/// Runs `validate` (a validate() that throws KeyError); a KeyError becomes the ConfigError at
+/// that key's line in `s`. Not RT-safe.
+template <typename F>
+void validate_keys(const Section& s, F&& validate) {
+  try {
+    validate();
+  } catch (const KeyError& e) {
+    throw s.error(e.key(), e.reason());
+  }
+}
+
+/// "1.5", "5000", "1e-06": how numbers appear in configuration errors.
+std::string format_number(double v);
+
+template <typename T, std::size_t N>
+void check_numbers(const T& c, const std::array<NumberKey<T>, N>& table) {
+  for (const NumberKey<T>& k : table) {
+    const double v = c.*k.field;
+    if (!k.range.contains(v)) throw KeyError(k.key, format_number(v) + " is out of range " + k.range.text());
+  }
+}
 
 /// Resolves a name like "ardrone2" against a folder ("config/vehicles") or returns `name` when
 /// it is a path to an existing file. Throws ConfigError naming both places tried.

@@ -51,8 +51,9 @@ struct PositionOutput {
   Eigen::Vector3d u_p_W_mps2 = Eigen::Vector3d::Zero();  ///< after the limits
   double thrust_N = 0.0;
   Eigen::Quaterniond q_WB_desired = Eigen::Quaterniond::Identity();
-  double roll_desired_rad = 0.0;   ///< ZYX Euler angles of q_WB_desired, for logs
+  double roll_desired_rad = 0.0;   ///< Z-Y-X Euler angles of q_WB_desired (lfc/common/attitude.hpp)
   double pitch_desired_rad = 0.0;
+  double yaw_desired_rad = 0.0;
   bool tilt_limited = false;
   bool thrust_limited = false;
 };

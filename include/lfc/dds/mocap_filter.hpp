@@ -5,7 +5,7 @@
 //   RawPose (as received: header stamp, ENU or NED) ─► frame conversion (NED only) ─►
 //   StampMapper (capture stamp -> CLOCK_MONOTONIC) ─► MocapValidator (NaN, future, stale,
 //   out-of-order, implausible jump) ─► VelocityKf (constant-velocity Kalman filter per axis) ─►
-//   latency compensation (predict forward by the measured age) ─► MocapSample
+//   latency compensation (predict forward by the measured age) ─► MocapState (values.hpp)
 //   RateMonitor watches the arrival rate alongside.
 //
 // Threading: each object belongs to one thread (the mocap RT thread). MocapCounters are
@@ -13,6 +13,7 @@
 // Every method here is RT-safe (no allocation, no lock, no exception) except constructors,
 // which validate their Config and throw std::invalid_argument naming the bad field.
 
+#include "lfc/common/config.hpp"
 #include "lfc/dds/types.hpp"
 
 #include <array>
@@ -60,7 +61,10 @@ struct MocapConfig {
   double rate_window_s = 1.0;
   double max_quat_norm_error = 0.1;    // | |q| - 1 | above this: rejected as invalid (NaN counter)
 
-  /// Throws std::invalid_argument naming the first bad field and its allowed range.
+  /// Every number key with its range: the one table that loading (dds.mocap in the daemon's
+  /// configuration) and validate() share.
+  static const std::array<config::NumberKey<MocapConfig>, 15>& number_keys();
+  /// Throws lfc::config::KeyError (a std::invalid_argument) naming the first bad key and why.
   void validate() const;
 };
 
@@ -201,7 +205,7 @@ class MocapProcessor {
   explicit MocapProcessor(const MocapConfig& cfg);
   /// Processes one raw pose; fills `out` and returns Accepted, or returns the rejection reason
   /// and leaves `out` untouched. Counters and the rate monitor are updated either way.
-  MocapVerdict process(const RawPose& raw, MocapSample& out) noexcept;
+  MocapVerdict process(const RawPose& raw, MocapState& out) noexcept;
   /// Snapshot for rt/lfc/health at `now_mono_ns`; callable from the owning thread only
   /// (counters alone may be read anywhere through counters()).
   [[nodiscard]] MocapStatusOut status(std::int64_t now_mono_ns) const noexcept;

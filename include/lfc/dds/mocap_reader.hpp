@@ -4,7 +4,7 @@
 // the first RT thread's work; the daemon runs it in its own thread:
 //
 //   lfc::dds::MocapReader reader(participant, cfg.topics.mocap_pose, cfg.mocap);
-//   lfc::dds::MocapSample s;
+//   lfc::dds::MocapState s;
 //   while (running) {
 //     const auto r = reader.wait_and_take(20'000'000, s);   // 20 ms
 //     if (r.status == lfc::dds::MocapReader::Status::Sample) latest.write(s);
@@ -59,7 +59,7 @@ class MocapReader {
   /// Waits up to timeout_ns for data, takes every queued sample (keep-last-1 makes that one in
   /// steady state), runs each through the processor and leaves the newest accepted in `out`.
   /// RT-safe apart from the Fast DDS internals noted above (a brief internal mutex per take).
-  Result wait_and_take(std::int64_t timeout_ns, MocapSample& out) noexcept;
+  Result wait_and_take(std::int64_t timeout_ns, MocapState& out) noexcept;
   /// Makes a blocked wait_and_take() return Woken (shutdown). Any thread.
   void wake() noexcept;
 

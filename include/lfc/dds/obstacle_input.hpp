@@ -32,7 +32,7 @@ namespace lfc::dds {
 
 struct ObstacleBodyConfig {
   std::string topic;
-  ObstacleState shape;  // id, shape, radius_m, height_m, detection_radius_m, zone_* (pos/vel unused)
+  Obstacle shape;  // id, shape, radius_m, height_m, detection_radius_m, zone_* (pos/vel unused)
 };
 
 struct ObstacleInputConfig {

@@ -9,6 +9,9 @@
 // (capture_realtime_ns is the sender's CLOCK_REALTIME stamp, carried as received).
 // "Unset" is written down per field; a default-constructed value is a valid "nothing yet".
 
+#include "lfc/common/eigen_edge.hpp"
+#include "lfc/common/values.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -35,44 +38,15 @@ struct FixedText {
   [[nodiscard]] bool empty() const noexcept { return chars[0] == '\0'; }
 };
 
-/// One processed mocap pose of the vehicle's rigid body: the mocap RT thread's output.
-struct MocapSample {
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();     // latency-compensated when enabled
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // as measured (not predicted)
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();   // Kalman filter estimate
-  Eigen::Vector3d measured_pos_W_m = Eigen::Vector3d::Zero();  // the raw measurement, in W
-  std::int64_t capture_stamp_ns = 0;    // capture time mapped to CLOCK_MONOTONIC
-  std::int64_t capture_realtime_ns = 0;  // header stamp as sent (sender's CLOCK_REALTIME)
-  std::int64_t receive_stamp_ns = 0;    // CLOCK_MONOTONIC when taken from DDS
-  std::int64_t valid_at_ns = 0;         // CLOCK_MONOTONIC instant pos_W_m refers to
-  double age_s = 0.0;                   // receive minus capture (the latency compensated)
-  bool vel_valid = false;               // false until the filter has seen two samples
-  std::uint64_t seq = 0;                // accepted-sample counter, from 1
-};
+// One processed mocap pose of the vehicle's rigid body is lfc::MocapState (values.hpp): the
+// processor writes it, the mocap thread hands it on as it is.
+using lfc::MocapState;
 
-enum class ObstacleShape : std::uint8_t { Cylinder = 0, Sphere = 1 };
-
-/// One obstacle (lfc_msgs/msg/Obstacle), world frame.
-struct ObstacleState {
-  std::uint32_t id = 0;
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
-  ObstacleShape shape = ObstacleShape::Cylinder;
-  double radius_m = 0.0;
-  double height_m = 0.0;
-  double detection_radius_m = 0.0;
-  Eigen::Vector3d zone_gain_mps = Eigen::Vector3d::Zero();  // a_x, a_y, a_z (paper eq. 15)
-  Eigen::Vector3d zone_extent_m = Eigen::Vector3d::Zero();  // c_x, c_y, c_z (paper eq. 15)
-  std::int64_t stamp_ns = 0;  // CLOCK_MONOTONIC, mapped from the header stamp
-};
-
-inline constexpr std::size_t kMaxObstacles = 32;  // = the IDL sequence bound
-
-struct ObstacleSet {
-  std::array<ObstacleState, kMaxObstacles> items{};
-  std::size_t count = 0;
-  std::int64_t stamp_ns = 0;
-};
+// Obstacles are lfc::Obstacle / lfc::ObstacleSet (values.hpp), from the DDS edge on.
+using lfc::kMaxObstacles;
+using lfc::Obstacle;
+using lfc::ObstacleSet;
+using lfc::ObstacleShape;
 
 /// The command kinds (values = lfc_msgs::msg::Command_Constants).
 enum class CommandKind : std::uint8_t {
@@ -175,17 +149,6 @@ struct CanNodeOut {
   bool online = false;
 };
 
-struct EscOut {
-  std::uint8_t esc_index = 0;
-  std::uint32_t error_count = 0;
-  double voltage_V = 0.0;
-  double current_A = 0.0;
-  double temperature_K = 0.0;
-  std::int32_t rpm = 0;
-  std::uint8_t power_rating_pct = 0;
-  double age_s = 0.0;
-  bool online = false;
-};
 
 /// Mocap input counters and rates (lfc_msgs/msg/MocapStatus).
 struct MocapStatusOut {
@@ -209,7 +172,7 @@ struct HealthOut {
   std::size_t thread_count = 0;
   std::array<CanNodeOut, 16> can_nodes{};
   std::size_t can_node_count = 0;
-  std::array<EscOut, 8> escs{};
+  std::array<EscReport, 8> escs{};  ///< lfc/common/values.hpp
   std::size_t esc_count = 0;
   MocapStatusOut mocap;
   std::uint32_t faults = 0;

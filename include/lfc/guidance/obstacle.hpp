@@ -16,6 +16,7 @@
 // allocates and throws ConfigError.
 
 #include "lfc/common/config.hpp"
+#include "lfc/common/values.hpp"
 #include "lfc/guidance/trajectory.hpp"
 
 #include <Eigen/Core>
@@ -42,6 +43,23 @@ struct ObstacleState {
   [[nodiscard]] bool zone_contains(const Eigen::Vector3d& p_W_m) const noexcept;
   /// True when every field is finite (half_height_m may be +inf) and the radii are consistent.
   [[nodiscard]] bool valid() const noexcept;
+
+  /// The math's edge for an obstacle as lfc carries it (lfc::Obstacle, values.hpp): centre,
+  /// velocity, radius, the detection radius as the zone, a cylinder's half height (a cylinder of
+  /// no height is taken as a sphere; a sphere keeps the unused half height, infinity, which
+  /// valid() accepts). The per-obstacle zone gain and extent are not used here: the field's
+  /// amplitude and width come from LfcConfig. RT-safe.
+  [[nodiscard]] static ObstacleState from(const lfc::Obstacle& o) noexcept {
+    ObstacleState s;
+    s.pos_W_m = {o.pos_W_m[0], o.pos_W_m[1], o.pos_W_m[2]};
+    s.vel_W_mps = {o.vel_W_mps[0], o.vel_W_mps[1], o.vel_W_mps[2]};
+    s.radius_m = o.radius_m;
+    s.zone_radius_m = o.detection_radius_m;
+    const double half = o.shape == lfc::ObstacleShape::Cylinder ? 0.5 * o.height_m : 0.0;
+    s.shape = half > 0.0 ? Shape::cylinder : Shape::sphere;
+    if (half > 0.0) s.half_height_m = half;
+    return s;
+  }
 };
 
 class Obstacle {

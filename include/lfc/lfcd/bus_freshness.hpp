@@ -3,11 +3,13 @@
 //
 // The report is computed at the CAN cycle's start (BusHealth::stamp_ns) and read later by the
 // reference generator on its own cycle, so its age is the CAN thread's cycle time plus however
-// long the thread was preempted or slept. Two rules, both on CLOCK_MONOTONIC:
+// long the thread was preempted or slept. The rules, all on CLOCK_MONOTONIC:
 //  - the attitude controller counts as online only while the last ahrs.Solution is younger than
 //    the configured ahrs timeout, measured at the reader's now (not the reporter's);
 //  - the flight controller's node counts as online while its NodeStatus is within
 //    node_offline_ms and reports a health below critical (the CAN thread's judgement);
+//  - the last ahrs.Solution's age at the reader's now is reported as it is (the graded
+//    attitude-link failsafes judge it), whether or not the report is fresh;
 //  - a report older than the stale limit vouches for nothing (ESCs, attitude, node): the limit is
 //    kBusReportStale_ns (500 ms) or the ahrs timeout when that is longer. A fixed 500 ms limit
 //    below a longer configured ahrs timeout declared a controller offline whose data was
@@ -31,6 +33,7 @@ struct BusView {
   bool fc_node_online = false;
   bool escs_online = false;
   bool escs_healthy = false;
+  std::int64_t ahrs_age_ns = -1;  ///< now - the last ahrs.Solution (never negative); -1: none yet
 };
 
 /// Judges report `b` at now_ns with the configured ahrs timeout (ms). RT-safe.
@@ -38,6 +41,8 @@ struct BusView {
   const auto ahrs_timeout_ns = static_cast<std::int64_t>(ahrs_timeout_ms * 1e6);
   const std::int64_t stale_ns = std::max(kBusReportStale_ns, ahrs_timeout_ns);
   BusView v;
+  // The age is a fact about the last solution, whatever the report's own age.
+  if (b.ahrs_stamp_ns > 0) v.ahrs_age_ns = std::max<std::int64_t>(0, now_ns - b.ahrs_stamp_ns);
   const bool report_fresh = b.stamp_ns > 0 && now_ns - b.stamp_ns < stale_ns;
   if (!report_fresh) return v;
   const bool ahrs_fresh = b.ahrs_stamp_ns > 0 && now_ns - b.ahrs_stamp_ns <= ahrs_timeout_ns;

@@ -1,10 +1,11 @@
 #pragma once
 // The values lfcd's threads hand each other, through lfc::rt::LatestValue (newest value, many
 // readers) and lfc::rt::SpscQueue (commands, acks, transitions). Each is a small trivially
-// copyable struct: Eigen types are not trivially copyable, so vectors travel as std::array
-// (x, y, z) and quaternions as (w, x, y, z); eig()/arr() convert at the edges.
+// copyable struct: vectors and quaternions travel in lfc's value forms (lfc/common/values.hpp:
+// Vec3, and Quat in w, x, y, z order); eig()/arr() convert at the math's edges.
 //
-//   MocapState       mocap_input         -> reference_generator, position_loop, telemetry
+//   MocapState       mocap_input         -> reference_generator, telemetry (values.hpp; the
+//                                          reference carries it on to the position loop)
 //   ReferenceState   reference_generator -> position_loop, telemetry
 //   AttitudeCommand  position_loop       -> can_interface, telemetry
 //   BusHealth        can_interface       -> reference_generator, telemetry
@@ -15,37 +16,20 @@
 // Frames: W ENU, B FLU. Stamps: CLOCK_MONOTONIC ns. "Unset" is the default-constructed value;
 // each struct says what its zero means.
 
+#include "lfc/common/eigen_edge.hpp"
+#include "lfc/common/values.hpp"
 #include "lfc/flight/state_machine.hpp"
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
 
 namespace lfc::lfcd {
 
-using Arr3 = std::array<double, 3>;
-using Quat4 = std::array<double, 4>;  ///< w, x, y, z
+using Arr3 = Vec3;
+using Quat4 = Quat;  ///< w, x, y, z
 
-inline Eigen::Vector3d eig(const Arr3& a) noexcept { return {a[0], a[1], a[2]}; }
-inline Arr3 arr(const Eigen::Vector3d& v) noexcept { return {v.x(), v.y(), v.z()}; }
-inline Eigen::Quaterniond eigq(const Quat4& q) noexcept { return {q[0], q[1], q[2], q[3]}; }
-inline Quat4 arrq(const Eigen::Quaterniond& q) noexcept { return {q.w(), q.x(), q.y(), q.z()}; }
-
-/// The newest accepted mocap sample. seq == 0: nothing received yet.
-struct MocapState {
-  Arr3 pos_W_m{};
-  Arr3 vel_W_mps{};
-  Quat4 q_WB{1.0, 0.0, 0.0, 0.0};
-  bool vel_valid = false;
-  std::int64_t receive_ns = 0;   ///< taken from DDS
-  std::int64_t sent_realtime_ns = 0;  ///< the sample's header stamp as sent (sender's CLOCK_REALTIME)
-  std::int64_t valid_at_ns = 0;  ///< instant pos_W_m refers to (latency-compensated)
-  std::uint64_t seq = 0;
-  double rate_hz = 0.0;          ///< measured arrival rate
-  std::uint64_t rejected = 0;    ///< samples refused (NaN, jump, stale, ...)
-};
+/// The newest accepted mocap sample (lfc::MocapState, values.hpp), written by the mocap thread.
+using lfc::MocapState;
 
 /// The flight state and the reference for the position loop. stamp_ns == 0: not yet.
 struct ReferenceState {
@@ -65,13 +49,9 @@ struct ReferenceState {
   Arr3 ideal_vel_W_mps{};
   Arr3 obstacle_vel_W_mps{};  ///< V_ob
   std::uint32_t obstacles_in_zone = 0;
-  // The mocap sample this reference was computed from (the chain's stamp).
-  Arr3 mocap_pos_W_m{};
-  Arr3 mocap_vel_W_mps{};
-  Quat4 mocap_q_WB{1.0, 0.0, 0.0, 0.0};
-  std::int64_t mocap_receive_ns = 0;
-  std::int64_t mocap_valid_at_ns = 0;
-  std::int64_t mocap_sent_realtime_ns = 0;  ///< header stamp of that sample (sender's CLOCK_REALTIME)
+  /// The mocap sample this reference was computed from, as the mocap thread handed it over (the
+  /// chain's stamps travel in it); its velocity is zero unless vel_valid.
+  MocapState mocap{};
   bool mocap_fresh = false;
   std::int64_t stamp_ns = 0;      ///< start of the cycle that built this reference
   std::int64_t generated_ns = 0;  ///< the reference was complete, just before its hand-over
@@ -98,16 +78,6 @@ struct AttitudeCommand {
 
 inline constexpr std::size_t kMaxEscs = 8;
 
-struct EscHealth {
-  bool online = false;
-  std::uint32_t error_count = 0;
-  std::int32_t rpm = 0;
-  float voltage_V = 0.0F;
-  float current_A = 0.0F;
-  float temperature_K = 0.0F;
-  std::uint8_t power_rating_pct = 0;
-  std::int64_t age_ns = 0;
-};
 
 /// The bus as the CAN interface sees it. stamp_ns == 0: the CAN thread has not run yet.
 struct BusHealth {
@@ -118,7 +88,7 @@ struct BusHealth {
   std::int64_t ahrs_age_ns = 0;
   std::int64_t ahrs_stamp_ns = 0;  ///< monotonic receive time of the last ahrs.Solution (0 = none)
   std::uint8_t esc_count = 0;
-  std::array<EscHealth, kMaxEscs> escs{};
+  std::array<EscReport, kMaxEscs> escs{};
   bool fc_node_online = false;
   std::uint8_t fc_health = 0;
   std::uint32_t rx_malformed = 0;

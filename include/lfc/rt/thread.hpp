@@ -92,6 +92,15 @@ struct CycleContext {
 /// start-up; calling it does not allocate.
 using CycleBody = std::function<void(CycleContext&)>;
 
+/// A body that waits for its own input (a Fast DDS WaitSet: the mocap thread): it blocks for at
+/// most the thread's event timeout, then fills planned_ns (when its input arrived, or the
+/// timeout's expiry), woke_ns and event_timeout, and does the cycle's work. `unblock` makes a
+/// waiting body return soon (stop() calls it). Same rules as CycleBody.
+struct WaitingBody {
+  std::function<void(CycleContext&, std::int64_t timeout_ns)> cycle;
+  std::function<void()> unblock;
+};
+
 /// What the process managed to apply, for the start-up banner and tests.
 struct RtPrivilegeReport {
   bool fifo_refused = false;     // some thread asked for SCHED_FIFO and got SCHED_OTHER
@@ -121,6 +130,10 @@ class RtThread {
   /// std::invalid_argument. Not RT-safe.
   RtThread(ThreadConfig config, CycleBody body, Event* wake = nullptr,
            const Clock& monitor_clock = MonoClock::instance());
+  /// A thread whose body waits for its own input (see WaitingBody); config.mode must be event.
+  /// Everything else (priority, CPUs, stack, prefault, memory lock, allocation guard, monitor)
+  /// is the same set-up as every other RT thread. Throws std::invalid_argument. Not RT-safe.
+  RtThread(ThreadConfig config, WaitingBody body, const Clock& monitor_clock = MonoClock::instance());
   ~RtThread();
   RtThread(const RtThread&) = delete;
   RtThread& operator=(const RtThread&) = delete;
@@ -147,10 +160,12 @@ class RtThread {
   void setup_on_thread(Setup& setup) noexcept;
   void run_periodic() noexcept;
   void run_event() noexcept;
+  void run_waiting() noexcept;
   void finish_cycle(CycleContext& ctx, std::uint64_t skipped) noexcept;
 
   ThreadConfig config_;
   CycleBody body_;
+  WaitingBody waiting_;  // set: run_waiting() instead of run_event()
   Event* wake_;
   ThreadMonitor monitor_;
   pthread_t thread_{};

@@ -7,11 +7,11 @@
 namespace lfc::dronecan {
 namespace {
 
-QuatXyzw mul(const QuatXyzw& a, const QuatXyzw& b) noexcept {
-  const double ax = a[0], ay = a[1], az = a[2], aw = a[3];
-  const double bx = b[0], by = b[1], bz = b[2], bw = b[3];
-  return {aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-          aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz};
+Quat mul(const Quat& a, const Quat& b) noexcept {
+  const double aw = a[0], ax = a[1], ay = a[2], az = a[3];
+  const double bw = b[0], bx = b[1], by = b[2], bz = b[3];
+  return {aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+          aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw};
 }
 
 double wrap_pi(double a) noexcept {
@@ -20,15 +20,26 @@ double wrap_pi(double a) noexcept {
 
 }  // namespace
 
-QuatXyzw quat_ned_frd_to_enu_flu(const QuatXyzw& q_NED_FRD) noexcept {
+Quat quat_ned_frd_to_enu_flu(const Quat& q_NED_FRD) noexcept {
   const double s = std::numbers::sqrt2 / 2.0;
-  const QuatXyzw q_ENU_NED{s, s, 0.0, 0.0};
-  const QuatXyzw q_FRD_FLU{1.0, 0.0, 0.0, 0.0};
-  QuatXyzw q = mul(mul(q_ENU_NED, q_NED_FRD), q_FRD_FLU);
-  if (q[3] < 0.0) {
+  const Quat q_ENU_NED{0.0, s, s, 0.0};   // half turn about the bisector of north and east
+  const Quat q_FRD_FLU{0.0, 1.0, 0.0, 0.0};  // half turn about x
+  Quat q = mul(mul(q_ENU_NED, q_NED_FRD), q_FRD_FLU);
+  if (q[0] < 0.0) {
     for (double& c : q) c = -c;
   }
   return q;
+}
+
+Quat attitude_enu_flu(const AhrsSolution& m) noexcept {
+  const auto& o = m.orientation_xyzw;
+  return quat_ned_frd_to_enu_flu({o[3], o[0], o[1], o[2]});
+}
+
+void set_attitude_ned_frd(AhrsSolution& m, const Quat& q_WB) noexcept {
+  const Quat q = quat_ned_frd_to_enu_flu(q_WB);
+  m.orientation_xyzw = {static_cast<float>(q[1]), static_cast<float>(q[2]), static_cast<float>(q[3]),
+                        static_cast<float>(q[0])};
 }
 
 std::array<double, 3> vec_frd_to_flu(const std::array<double, 3>& v_FRD) noexcept {

@@ -53,18 +53,7 @@ void CommandIo::poll_obstacles() {
       if (bad_obstacles_++ % 50 == 0) spdlog::warn("obstacles: array ignored: {} ({} so far)", why, bad_obstacles_);
       continue;
     }
-    ObstacleBuffer b;
-    b.stamp_ns = set.stamp_ns;
-    for (std::size_t i = 0; i < set.count && i < kMaxObstacles; ++i) {
-      const dds::ObstacleState& o = set.items[i];
-      ObstacleBuffer::Item& it = b.items[b.count++];
-      it.pos_W_m = arr(o.pos_W_m);
-      it.vel_W_mps = arr(o.vel_W_mps);
-      it.radius_m = o.radius_m;
-      it.zone_radius_m = o.detection_radius_m;
-      it.half_height_m = o.shape == dds::ObstacleShape::Cylinder ? 0.5 * o.height_m : 0.0;
-    }
-    obstacles_.write(b);
+    obstacles_.write(set);  // as taken: one obstacle form from DDS to the guidance's edge
   }
 }
 

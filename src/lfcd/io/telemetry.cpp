@@ -1,5 +1,6 @@
 #include "telemetry.hpp"
 
+#include "lfc/common/attitude.hpp"
 #include "lfc/common/clock.hpp"
 
 #include <spdlog/spdlog.h>
@@ -43,10 +44,8 @@ Telemetry::Telemetry(dds::Participant& participant, const DaemonConfig& config, 
 void Telemetry::write_row(std::int64_t now_ns, const ReferenceState& r, const AttitudeCommand& c) {
   if (!csv_.is_open() || r.state == flight::State::kDisarmed || r.state == flight::State::kKilled) return;
   if (csv_t0_ns_ == 0) csv_t0_ns_ = now_ns;
-  const Eigen::Matrix3d R = eigq(r.mocap_q_WB).toRotationMatrix();
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const EulerZyx e = euler_zyx(eigq(r.mocap.q_WB));
+  const double roll = e.roll_rad, pitch = e.pitch_rad, yaw = e.yaw_rad;
   ObstacleBuffer ob;
   Arr3 o{0.0, 0.0, 0.0};
   if (src_.obstacles.read(ob) > 0 && ob.count > 0) o = ob.items[0].pos_W_m;
@@ -55,8 +54,8 @@ void Telemetry::write_row(std::int64_t now_ns, const ReferenceState& r, const At
                 "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                 "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f\n",
                 static_cast<double>(now_ns - csv_t0_ns_) * 1e-9, r.ideal_pos_W_m[0], r.ideal_pos_W_m[1],
-                r.ideal_pos_W_m[2], r.pos_W_m[0], r.pos_W_m[1], r.pos_W_m[2], r.mocap_pos_W_m[0], r.mocap_pos_W_m[1],
-                r.mocap_pos_W_m[2], r.mocap_vel_W_mps[0], r.mocap_vel_W_mps[1], r.mocap_vel_W_mps[2], roll, pitch, yaw,
+                r.ideal_pos_W_m[2], r.pos_W_m[0], r.pos_W_m[1], r.pos_W_m[2], r.mocap.pos_W_m[0], r.mocap.pos_W_m[1],
+                r.mocap.pos_W_m[2], r.mocap.vel_W_mps[0], r.mocap.vel_W_mps[1], r.mocap.vel_W_mps[2], roll, pitch, yaw,
                 r.obstacle_vel_W_mps[0], r.obstacle_vel_W_mps[1], r.obstacle_vel_W_mps[2], o[0], o[1], o[2],
                 c.thrust_fraction, c.thrust_fraction, c.thrust_fraction, c.thrust_fraction);
   csv_ << line;
@@ -119,18 +118,7 @@ void Telemetry::publish_health(std::int64_t now_ns) {
   }
   BusHealth b;
   if (src_.bus.read(b) > 0) {
-    for (std::size_t i = 0; i < b.esc_count && i < h.escs.size(); ++i) {
-      dds::EscOut& e = h.escs[h.esc_count++];
-      e.esc_index = static_cast<std::uint8_t>(i);
-      e.error_count = b.escs[i].error_count;
-      e.voltage_V = b.escs[i].voltage_V;
-      e.current_A = b.escs[i].current_A;
-      e.temperature_K = b.escs[i].temperature_K;
-      e.rpm = b.escs[i].rpm;
-      e.power_rating_pct = b.escs[i].power_rating_pct;
-      e.age_s = static_cast<double>(b.escs[i].age_ns) * 1e-9;
-      e.online = b.escs[i].online;
-    }
+    for (std::size_t i = 0; i < b.esc_count && i < h.escs.size(); ++i) h.escs[h.esc_count++] = b.escs[i];
     dds::CanNodeOut& fc = h.can_nodes[h.can_node_count++];
     fc.node_id = cfg_.can.fc_node_id;
     fc.health = b.fc_health;

@@ -12,13 +12,20 @@
 #include <cstdint>
 
 #include "lfc/can/dronecan/messages.hpp"
+#include "lfc/common/values.hpp"
 
 namespace lfc::dronecan {
 
-/// Quaternions as (x, y, z, w), the ahrs.Solution order; Hamilton product.
-using QuatXyzw = std::array<double, 4>;
+/// The frame map on lfc's quaternion order (w, x, y, z), sign chosen with w >= 0. It is its own
+/// inverse (both factors are half turns), so it also takes ENU/FLU to NED/FRD.
+Quat quat_ned_frd_to_enu_flu(const Quat& q_NED_FRD) noexcept;
 
-QuatXyzw quat_ned_frd_to_enu_flu(const QuatXyzw& q_NED_FRD) noexcept;
+/// The attitude an ahrs.Solution carries (NED/FRD, x y z w on the wire) as lfc's q_WB (ENU/FLU,
+/// w x y z): the one place the wire order is read.
+Quat attitude_enu_flu(const AhrsSolution& m) noexcept;
+
+/// Writes lfc's q_WB (ENU/FLU, w x y z) into m.orientation_xyzw as NED/FRD, wire order.
+void set_attitude_ned_frd(AhrsSolution& m, const Quat& q_WB) noexcept;
 std::array<double, 3> vec_frd_to_flu(const std::array<double, 3>& v_FRD) noexcept;
 
 /// Builds the wire message from lfc's ENU/FLU Z-Y-X Euler setpoint. `yaw_mode` is

@@ -8,8 +8,10 @@
 // output_mode motors: periodic (>= 400 Hz): runs lfc::control::AttitudeController on the latest
 //   ahrs.Solution toward the commanded attitude, mixes (lfc::model::Mixer) and sends
 //   esc.RawCommand; the explicit stop is a RawCommand of zeros.
-// Every cycle it also processes received frames (NodeStatus, esc.Status, ahrs.Solution) and
-// publishes BusHealth, and records the mocap-to-CAN latency (DDS receive of the sample at the
+// What to send is OutputStage's decision (output_stage.hpp); the bus report is BusHealthStage's
+// (bus_health_stage.hpp); this shell polls the node, steps both at the cycle's wake-up time,
+// sends, and hands on. Every cycle it processes received frames (NodeStatus, esc.Status,
+// ahrs.Solution), publishes BusHealth, and records the mocap-to-CAN latency (DDS receive of the sample at the
 // head of the chain to the CAN write of the command it produced) in a histogram; with a stage
 // queue (stage_stamps_file), it also pushes that sample's StageStamps (stage_stamps.hpp).
 //
@@ -17,14 +19,14 @@
 // joined, send_stop() may be called from the composition root for the final stop frames.
 // RT-safe: no allocation, locks or I/O beyond the socket's system calls.
 
+#include "bus_health_stage.hpp"
 #include "lfc/can/node.hpp"
-#include "lfc/control/attitude_controller.hpp"
 #include "lfc/lfcd/daemon_config.hpp"
 #include "lfc/lfcd/shared_state.hpp"
-#include "lfc/model/mixer.hpp"
 #include "lfc/rt/histogram.hpp"
 #include "lfc/rt/latest_value.hpp"
 #include "lfc/rt/thread.hpp"
+#include "output_stage.hpp"
 #include "stage_stamps.hpp"
 
 namespace lfc::lfcd {
@@ -43,8 +45,7 @@ class CanInterface {
   [[nodiscard]] std::uint64_t commands_sent() const noexcept { return sent_.load(std::memory_order_relaxed); }
 
  private:
-  void update_health(std::int64_t now_ns) noexcept;
-  bool send_motors(const AttitudeCommand& c, double dt_s) noexcept;
+  bool send(const OutputDecision& d) noexcept;
 
   const DaemonConfig& cfg_;
   can::DroneCanNode& node_;
@@ -52,18 +53,13 @@ class CanInterface {
   rt::LatestValue<OutputOverride>& override_;
   rt::LatestValue<BusHealth>& health_;
   StageQueue* stages_;  // null: stage stamps off
-  control::AttitudeController attitude_;
-  model::Mixer mixer_;
-  model::MixerOutput mix_{};
+  OutputStage output_;
+  BusHealthStage health_stage_;
   rt::LatencyHistogram latency_;
   std::atomic<std::uint64_t> stops_{0};
   std::atomic<std::uint64_t> sent_{0};
   std::uint64_t last_seq_ = 0;
   std::int64_t last_mocap_ns_ = 0;
-  std::int64_t last_cycle_ns_ = 0;
-  std::array<std::uint32_t, kMaxEscs> err_base_{};
-  std::int64_t err_window_start_ns_ = 0;
-  bool errors_growing_ = false;
 };
 
 }  // namespace lfc::lfcd

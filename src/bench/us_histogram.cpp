@@ -1,4 +1,4 @@
-#include "histogram.hpp"
+#include "us_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,97 @@
+#pragma once
+// ReferenceStage: the reference generator's work as a pure step, without threads, buffers or
+// clocks (the RT shell, reference_generator.hpp, reads the buffers, calls step() and hands the
+// results on).
+//
+// step(inputs, now): applies the operator commands in `inputs` to the flight::StateMachine,
+// steps it with the mocap, bus and supervisor inputs, then builds the reference for its Target:
+//   TAKEOFF  climb from where the vehicle stands at reference.takeoff_speed_mps to the point
+//   HOLD     the point
+//   MISSION  lfc::guidance::LfcGenerator on the mission's virtual leader and the obstacles
+//            (the paper's reference generator); complete after the mission's duration_s
+//   LAND     descend at flight.land_speed_mps below the point until the ground
+// and keeps the mission tracking metrics (the only place that sees leader and vehicle together).
+//
+// Threading: one caller. RT-safe: no allocation after construction (obstacle storage and the
+// answers are fixed arrays), no locks, no I/O, no clock reads.
+
+#include "lfc/dds/types.hpp"
+#include "lfc/flight/state_machine.hpp"
+#include "lfc/guidance/lfc_generator.hpp"
+#include "lfc/guidance/obstacle.hpp"
+#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/shared_state.hpp"
+
+#include <array>
+#include <span>
+
+namespace lfc::lfcd {
+
+inline constexpr std::size_t kCommandQueueDepth = 16;
+
+/// The obstacles as the command thread takes them from DDS: lfc::ObstacleSet (values.hpp).
+using ObstacleBuffer = ObstacleSet;
+
+/// Mission tracking figures (vehicle from mocap against the virtual leader).
+struct MissionMetrics {
+  bool flown = false;
+  double duration_s = 0.0;
+  double max_deviation_m = 0.0;     ///< max |p - leader| over the mission
+  double rms_tracking_error_m = 0.0;  ///< RMS |p - leader| while no zone contains the leader
+  double final_error_m = 0.0;       ///< |p - leader| at mission end
+  double min_clearance_m = 1e9;     ///< vehicle centre to obstacle surface, from mocap
+  std::uint64_t samples = 0;
+};
+
+/// What one step looks at. A null pointer: that buffer has never been written.
+struct ReferenceInputs {
+  const MocapState* mocap = nullptr;
+  BusHealth bus{};  ///< default (stamp_ns 0): the CAN thread has not reported
+  const SupervisorState* supervisor = nullptr;
+  const ObstacleBuffer* obstacles = nullptr;
+  std::span<const dds::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
+};
+
+/// What one step produced. The references stay valid until the next step.
+struct ReferenceOutputs {
+  const ReferenceState& reference;   ///< generated_ns is left for the shell to stamp
+  std::span<const CommandAnswer> answers;  ///< one per command, in order
+  const flight::Transition* transition;    ///< the newest transition of this step, or null
+  const MissionMetrics* metrics;           ///< updated this step (MISSION), or null
+};
+
+class ReferenceStage {
+ public:
+  explicit ReferenceStage(const DaemonConfig& config);
+
+  /// One cycle at now_ns (CLOCK_MONOTONIC). RT-safe.
+  ReferenceOutputs step(const ReferenceInputs& in, std::int64_t now_ns) noexcept;
+
+  /// The state machine's inputs for these readings at now_ns (exposed for tests). RT-safe.
+  [[nodiscard]] flight::Inputs judge(const ReferenceInputs& in, std::int64_t now_ns) const noexcept;
+
+ private:
+  void answer(std::span<const dds::CommandRequest> commands, const flight::Inputs& in) noexcept;
+  void build_reference(const flight::Output& o, const MocapState& m, const ObstacleBuffer* obstacles,
+                       std::int64_t now_ns, double dt_s) noexcept;
+  bool track_mission(const Eigen::Vector3d& p_W_m, std::size_t n_obstacles, bool mission_ended) noexcept;
+
+  const DaemonConfig& cfg_;
+  flight::StateMachine sm_;
+  guidance::LfcGenerator lfc_;
+  std::array<guidance::ObstacleState, kMaxObstacles> obstacles_{};
+  std::array<CommandAnswer, kCommandQueueDepth> answers_{};
+  std::size_t answer_count_ = 0;
+  ReferenceState ref_{};
+  MissionMetrics metrics_{};
+  bool metrics_updated_ = false;
+  double err_sq_sum_ = 0.0;
+  std::uint64_t err_count_ = 0;
+  std::uint32_t seen_transitions_ = 0;
+  std::int64_t mission_start_ns_ = 0;
+  std::int64_t last_cycle_ns_ = 0;
+  bool mission_complete_ = false;
+  Eigen::Vector3d leader_pos_W_m_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace lfc::lfcd
