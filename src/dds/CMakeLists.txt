@@ -42,8 +42,7 @@ file(CONFIGURE OUTPUT ${idl_text_cpp} CONTENT "${idl_text}" @ONLY)
 add_library(lfc_dds
   ${idl_text_cpp}
   conversions.cpp
-  mocap_filter.cpp
-  mocap_config.cpp
+  config.cpp
   command_validator.cpp
   entities.cpp
   mocap_reader.cpp
@@ -55,7 +54,7 @@ add_library(lfc_dds
 )
 add_library(lfc::dds ALIAS lfc_dds)
 target_include_directories(lfc_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(lfc_dds PUBLIC lfc::msgs lfc::common Eigen3::Eigen Threads::Threads)
+target_link_libraries(lfc_dds PUBLIC lfc::msgs lfc::mocap lfc::common Eigen3::Eigen Threads::Threads)
 lfc_target_warnings(lfc_dds)
 # Where config/qos/ lives, for the default profile path.
 target_compile_definitions(lfc_dds PRIVATE LFC_QOS_DEFAULT_FILE="${PROJECT_SOURCE_DIR}/config/qos/lfc_qos.xml")

@@ -75,9 +75,9 @@ std::int64_t realtime_to_mono_ns(std::int64_t realtime_ns) noexcept {
   return realtime_ns - (r - m);
 }
 
-RawPose raw_pose_from_msg(const geometry_msgs::msg::PoseStamped& m, std::int64_t receive_mono_ns,
+mocap::RawPose raw_pose_from_msg(const geometry_msgs::msg::PoseStamped& m, std::int64_t receive_mono_ns,
                           std::int64_t receive_realtime_ns) noexcept {
-  RawPose r;
+  mocap::RawPose r;
   r.pos_m = eig(m.pose().position());
   r.q = eig(m.pose().orientation());
   r.capture_realtime_ns = from_time_msg(m.header().stamp());

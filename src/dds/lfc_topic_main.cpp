@@ -328,7 +328,7 @@ int cmd_hz(Context& c, Args& a) {
   GenericReader& r = *reader;
   fdds::WaitSet ws;
   ws.attach_condition(r.reader.get()->get_statuscondition());
-  lfc::dds::RateMonitor rate(1e-3, 1e6, window);
+  lfc::mocap::RateMonitor rate(1e-3, 1e6, window);
   const std::int64_t start = lfc::mono_now_ns();
   std::int64_t next_print = start + 1'000'000'000;
   std::uint64_t total = 0;

@@ -5,7 +5,7 @@
 
 namespace lfc::dds {
 
-MocapReader::MocapReader(Participant& p, const std::string& topic, const MocapConfig& cfg)
+MocapReader::MocapReader(Participant& p, const std::string& topic, const mocap::MocapConfig& cfg)
     : reader_(p, topic, QosClass::Stream), processor_(cfg) {
   fdds::StatusCondition& cond = reader_.get()->get_statuscondition();
   cond.set_enabled_statuses(fdds::StatusMask::data_available());
@@ -45,7 +45,7 @@ MocapReader::Result MocapReader::wait_and_take(std::int64_t timeout_ns, MocapSta
     const std::int64_t mono = lfc::mono_now_ns();
     const std::int64_t real = lfc::realtime_now_ns();
     r.verdict = processor_.process(raw_pose_from_msg(sample_, mono, real), out);
-    accepted = accepted || r.verdict == MocapVerdict::Accepted;
+    accepted = accepted || r.verdict == mocap::MocapVerdict::Accepted;
   }
   r.status = accepted ? Status::Sample : (r.taken > 0 ? Status::Rejected : Status::Timeout);
   return r;

@@ -35,11 +35,11 @@ ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Sectio
 }
 
 struct ObstacleInput::Body {
-  Body(Participant& p, const ObstacleBodyConfig& c, const MocapConfig& f)
+  Body(Participant& p, const ObstacleBodyConfig& c, const mocap::MocapConfig& f)
       : cfg(c), reader(p, c.topic, QosClass::Stream), processor(f) {}
   ObstacleBodyConfig cfg;
   Reader<geometry_msgs::msg::PoseStampedPubSubType> reader;
-  MocapProcessor processor;
+  mocap::MocapProcessor processor;
   geometry_msgs::msg::PoseStamped msg;
   MocapState last;
   bool have = false;
@@ -52,7 +52,7 @@ int ObstacleInput::matched_body_writers(std::size_t i) const noexcept {
 }
 
 ObstacleInput::ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
-                             const MocapConfig& body_filter)
+                             const mocap::MocapConfig& body_filter)
     : cfg_(cfg), array_reader_(p, array_topic, QosClass::Stream) {
   for (const auto& b : cfg.bodies) bodies_.push_back(std::make_unique<Body>(p, b, body_filter));
 }
@@ -76,7 +76,7 @@ bool ObstacleInput::poll(ObstacleSet& out, std::int64_t now_mono_ns) {
     while (b->reader.take(b->msg, info)) {
       MocapState s;
       if (b->processor.process(raw_pose_from_msg(b->msg, lfc::mono_now_ns(), lfc::realtime_now_ns()), s) ==
-          MocapVerdict::Accepted) {
+          mocap::MocapVerdict::Accepted) {
         b->last = s;
         b->have = true;
         changed = true;

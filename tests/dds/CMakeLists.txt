@@ -1,8 +1,8 @@
 lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp asan_options.cpp LIBS lfc::msgs)
 
 # Pure cores, no DDS traffic.
-lfc_test(test_mocap_filter SOURCES test_mocap_filter.cpp LIBS lfc::dds)
-lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp LIBS lfc::dds)
+lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp test_dds_config.cpp
+         LIBS lfc::dds)
 
 # DDS traffic: in-process and with lfc-topic in other processes. Each CTest entry picks a domain
 # from its pid (test_support.hpp).

@@ -26,7 +26,7 @@ TEST(Conversions, MonotonicAndRealtimeMapBothWays) {
 TEST(Conversions, PoseStampedKeepsTheHeaderStampAsCaptureStamp) {
   geometry_msgs::msg::PoseStamped m;
   to_msg(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), 1'700'000'000'250'000'000LL, "world", m);
-  const RawPose r = raw_pose_from_msg(m, 10, 20);
+  const mocap::RawPose r = raw_pose_from_msg(m, 10, 20);
   EXPECT_EQ(r.capture_realtime_ns, 1'700'000'000'250'000'000LL);
   EXPECT_EQ(r.receive_mono_ns, 10);
   EXPECT_EQ(r.receive_realtime_ns, 20);

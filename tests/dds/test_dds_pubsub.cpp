@@ -267,7 +267,7 @@ TEST(Obstacles, ArrayAndMocapBodiesMergeAndBadArraysAreRejectedByName) {
       "bodies:\n  - {topic: rt/lfc_test/pole/pose, id: 101, shape: cylinder, radius_m: 0.35, height_m: 2,\n"
       "     detection_radius_m: 0.75, zone_gain_mps: [0.5, 0.5, 0], zone_extent_m: [0.75, 0.75, 1]}\n",
       "obstacles.yaml");
-  ObstacleInput input(p, "rt/lfc_test/obstacles", obstacle_input_config_from_section(yaml), MocapConfig{});
+  ObstacleInput input(p, "rt/lfc_test/obstacles", obstacle_input_config_from_section(yaml), mocap::MocapConfig{});
   Participant other(domain, default_qos_file());
   Writer<lfc_msgs::msg::ObstacleArrayPubSubType> arrays(other, "rt/lfc_test/obstacles", QosClass::Stream);
   Writer<geometry_msgs::msg::PoseStampedPubSubType> pole(other, "rt/lfc_test/pole/pose", QosClass::Stream);

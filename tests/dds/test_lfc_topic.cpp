@@ -99,7 +99,7 @@ TEST(LfcTopic, HzMeasuresRateIntervalsAndJitter) {
 
 TEST(LfcTopic, PubPoseFeedsTheMocapReader) {
   Participant p(test_domain(), default_qos_file());
-  MocapReader reader(p, "rt/vrpn_mocap/lfc_test/pose", MocapConfig{});
+  MocapReader reader(p, "rt/vrpn_mocap/lfc_test/pose", mocap::MocapConfig{});
   Child pub(pub_args({"rt/vrpn_mocap/lfc_test/pose", "--pose", "1.5", "-2", "0.75", "--yaw-deg", "90", "--rate",
                       "100", "--count", "1000"}));
   MocapState s;

@@ -53,7 +53,7 @@ constexpr std::int64_t kMs = 1'000'000;
 
 struct Fixture : ::testing::Test {
   Participant p{test_domain(), default_qos_file()};
-  MocapConfig cfg;
+  mocap::MocapConfig cfg;
 };
 
 TEST_F(Fixture, WakesOnAPoseAndKeepsItsCaptureStamp) {
@@ -100,7 +100,7 @@ TEST_F(Fixture, NanPoseIsRejectedAndCounted) {
   MocapState s;
   const auto r = reader.wait_and_take(2000 * kMs, s);
   EXPECT_EQ(r.status, MocapReader::Status::Rejected);
-  EXPECT_EQ(r.verdict, MocapVerdict::Nan);
+  EXPECT_EQ(r.verdict, mocap::MocapVerdict::Nan);
   EXPECT_EQ(reader.processor().counters().rejected_nan.load(), 1u);
 }
 

@@ -11,13 +11,13 @@
 //       topic: rt/vrpn_mocap/lfc1/pose    # geometry_msgs/msg/PoseStamped per rigid body
 //       input_frame: enu                  # enu (ROS) | ned
 //       stamp_mode: synced                # synced | estimate_offset | receive_time
-//       ...                               # every MocapConfig field, same names and units
+//       ...                               # every mocap::MocapConfig field, same names and units
 //     commands:                           # CommandLimits fields
 //       max_altitude_m: 3.0
 
 #include "lfc/common/config.hpp"
 #include "lfc/dds/command_validator.hpp"
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 #include "lfc/dds/obstacle_input.hpp"
 
 #include <string>
@@ -45,7 +45,7 @@ struct DdsConfig {
   int domain_id = 0;
   std::string qos_file;  // absolute path after loading; defaults to the installed profile
   TopicNames topics;
-  MocapConfig mocap;
+  mocap::MocapConfig mocap;  // dds.mocap (lfc/mocap/filter.hpp)
   CommandLimits command_limits;
   ObstacleInputConfig obstacles;  // dds.obstacles: obstacle rigid bodies from the mocap
   std::string world_frame_id = "world";  // header.frame_id of published poses
@@ -57,8 +57,6 @@ struct DdsConfig {
   static DdsConfig from_section(const lfc::config::Section& dds);
 };
 
-/// Reads a MocapConfig from a `mocap` section (keys = field names) and validates it.
-MocapConfig mocap_config_from_section(const lfc::config::Section& s);
 
 /// The source tree's profile file (config/qos/lfc_qos.xml).
 std::string default_qos_file();

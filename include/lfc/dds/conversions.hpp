@@ -19,7 +19,7 @@
 #include "lfc_msgs/msg/Reference.h"
 #include "nav_msgs/msg/Odometry.h"
 
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 
 #include <cstdint>
 #include <string>
@@ -35,8 +35,8 @@ namespace lfc::dds {
 
 // --- inputs -----------------------------------------------------------------------------------
 
-/// A received PoseStamped as a RawPose (no checks: the MocapProcessor does them).
-[[nodiscard]] RawPose raw_pose_from_msg(const geometry_msgs::msg::PoseStamped& m, std::int64_t receive_mono_ns,
+/// A received PoseStamped as a mocap::RawPose (no checks: the mocap::MocapProcessor does them).
+[[nodiscard]] mocap::RawPose raw_pose_from_msg(const geometry_msgs::msg::PoseStamped& m, std::int64_t receive_mono_ns,
                                         std::int64_t receive_realtime_ns) noexcept;
 /// Fills a PoseStamped (simulator, lfc-topic pub, tests). Allocates only if frame_id grows.
 void to_msg(const Eigen::Vector3d& pos_W_m, const Eigen::Quaterniond& q_WB, std::int64_t stamp_realtime_ns,

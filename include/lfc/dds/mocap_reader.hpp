@@ -1,6 +1,6 @@
 #pragma once
 // The mocap input: a WaitSet-based reader of geometry_msgs/msg/PoseStamped (one rigid body,
-// topic from dds.mocap.topic, QoS profile lfc_stream_reader) feeding a MocapProcessor. This is
+// topic from dds.mocap.topic, QoS profile lfc_stream_reader) feeding a mocap::MocapProcessor. This is
 // the first RT thread's work; the daemon runs it in its own thread:
 //
 //   lfc::dds::MocapReader reader(participant, cfg.topics.mocap_pose, cfg.mocap);
@@ -20,7 +20,7 @@
 // Not copyable or movable.
 
 #include "lfc/dds/entities.hpp"
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 
@@ -43,13 +43,13 @@ class MocapReader {
   };
   struct Result {
     Status status = Status::Timeout;
-    MocapVerdict verdict = MocapVerdict::Accepted;  // of the last sample taken
+    mocap::MocapVerdict verdict = mocap::MocapVerdict::Accepted;  // of the last sample taken
     int taken = 0;                                  // samples taken in this call
   };
 
   /// Creates the reader; throws DdsError (topic/type clash, missing profile) or
-  /// std::invalid_argument (bad MocapConfig).
-  MocapReader(Participant& p, const std::string& topic, const MocapConfig& cfg);
+  /// std::invalid_argument (bad mocap::MocapConfig).
+  MocapReader(Participant& p, const std::string& topic, const mocap::MocapConfig& cfg);
   ~MocapReader();
   MocapReader(const MocapReader&) = delete;
   MocapReader& operator=(const MocapReader&) = delete;
@@ -63,14 +63,14 @@ class MocapReader {
   /// Makes a blocked wait_and_take() return Woken (shutdown). Any thread.
   void wake() noexcept;
 
-  [[nodiscard]] const MocapProcessor& processor() const noexcept { return processor_; }
-  [[nodiscard]] MocapProcessor& processor() noexcept { return processor_; }
+  [[nodiscard]] const mocap::MocapProcessor& processor() const noexcept { return processor_; }
+  [[nodiscard]] mocap::MocapProcessor& processor() noexcept { return processor_; }
   [[nodiscard]] const MatchStatus& match_status() const noexcept { return reader_.status(); }
   [[nodiscard]] const std::string& topic() const noexcept { return reader_.topic_name(); }
 
  private:
   Reader<geometry_msgs::msg::PoseStampedPubSubType> reader_;
-  MocapProcessor processor_;
+  mocap::MocapProcessor processor_;
   fdds::WaitSet waitset_;
   fdds::GuardCondition wake_;
   fdds::ConditionSeq active_;

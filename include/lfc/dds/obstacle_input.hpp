@@ -11,14 +11,14 @@
 //             height_m: 2.0, detection_radius_m: 0.75, zone_gain_mps: [0.5, 0.5, 0],
 //             zone_extent_m: [0.75, 0.75, 1.0] }
 //
-// Body velocities come from a VelocityKf per body (capture stamps mapped as for the vehicle).
+// Body velocities come from a mocap::VelocityKf per body (capture stamps mapped as for the vehicle).
 // Not RT-safe (DDS takes of unbounded sequences): run poll() from a non-RT thread and hand the
 // ObstacleSet (trivially copyable) to the reference generator through a latest-value buffer.
 // Construction throws DdsError / ConfigError. Not copyable.
 
 #include "lfc/common/config.hpp"
 #include "lfc/dds/entities.hpp"
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 #include "lfc/dds/types.hpp"
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
@@ -46,7 +46,7 @@ ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Sectio
 class ObstacleInput {
  public:
   ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
-                const MocapConfig& body_filter);
+                const mocap::MocapConfig& body_filter);
   ~ObstacleInput();
   ObstacleInput(const ObstacleInput&) = delete;
   ObstacleInput& operator=(const ObstacleInput&) = delete;

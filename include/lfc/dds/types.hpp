@@ -10,6 +10,7 @@
 // "Unset" is written down per field; a default-constructed value is a valid "nothing yet".
 
 #include "lfc/common/eigen_edge.hpp"
+#include "lfc/mocap/filter.hpp"
 #include "lfc/common/values.hpp"
 
 #include <Eigen/Core>
@@ -150,20 +151,6 @@ struct CanNodeOut {
 };
 
 
-/// Mocap input counters and rates (lfc_msgs/msg/MocapStatus).
-struct MocapStatusOut {
-  double rate_hz = 0.0;
-  bool rate_ok = false;
-  double age_ms = 0.0;
-  double latency_ms = 0.0;
-  std::uint64_t received = 0;
-  std::uint64_t accepted = 0;
-  std::uint64_t rejected_nan = 0;
-  std::uint64_t rejected_stale = 0;
-  std::uint64_t rejected_out_of_order = 0;
-  std::uint64_t rejected_jump = 0;
-  std::uint64_t rejected_future = 0;
-};
 
 /// rt/lfc/health (lfc_msgs/msg/Health). Arrays hold `*_count` valid entries.
 struct HealthOut {
@@ -174,7 +161,7 @@ struct HealthOut {
   std::size_t can_node_count = 0;
   std::array<EscReport, 8> escs{};  ///< lfc/common/values.hpp
   std::size_t esc_count = 0;
-  MocapStatusOut mocap;
+  mocap::MocapStatusOut mocap;  ///< lfc/mocap/filter.hpp
   std::uint32_t faults = 0;
   FixedText<257> fault_text;
 };

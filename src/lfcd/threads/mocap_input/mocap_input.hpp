@@ -1,7 +1,7 @@
 #pragma once
 // lfcd's first RT thread: mocap in. An lfc::rt::RtThread whose body waits for its own input:
 // it blocks on the DDS WaitSet of the mocap reader (lfc::dds::MocapReader, over the pure
-// dds::MocapProcessor: validation, stamp mapping, velocity filter, latency compensation) and
+// mocap::MocapProcessor: validation, stamp mapping, velocity filter, latency compensation) and
 // publishes each accepted sample into the MocapState buffer, whose Event wakes the reference
 // generator: the head of the event-driven chain.
 //

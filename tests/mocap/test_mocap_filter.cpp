@@ -1,15 +1,14 @@
 // The mocap chain without DDS: rejection of NaN, future, stale, out-of-order and implausible
 // jumps (with counters), re-acquisition, NED conversion, the rate monitor's band, the Kalman
 // velocity estimate and latency compensation against a known constant-velocity motion.
-#include "lfc/dds/config.hpp"
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-namespace lfc::dds {
+namespace lfc::mocap {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -237,32 +236,6 @@ TEST(RateMonitor, ReportsJitterAndExtremes) {
   EXPECT_NEAR(s.jitter_s, 0.002, 1e-6);
 }
 
-TEST(MocapConfigFromYaml, ReadsKeysWithUnitsAndRejectsBadValues) {
-  const auto s = lfc::config::Section::load_string(
-      "dds:\n  domain_id: 7\n  mocap:\n    topic: rt/vrpn_mocap/cf1/pose\n    input_frame: ned\n"
-      "    max_age_ms: 80\n    latency_compensation: false\n",
-      "test.yaml");
-  const DdsConfig c = DdsConfig::from_section(s.section("dds"));
-  EXPECT_EQ(c.domain_id, 7);
-  EXPECT_EQ(c.topics.mocap_pose, "rt/vrpn_mocap/cf1/pose");
-  EXPECT_EQ(c.mocap.input_frame, InputFrame::Ned);
-  EXPECT_EQ(c.mocap.max_age_ms, 80.0);
-  EXPECT_FALSE(c.mocap.latency_compensation);
-  EXPECT_EQ(c.mocap.rate_min_hz, 80.0);
-
-  const auto bad = lfc::config::Section::load_string("dds:\n  mocap:\n    max_age_ms: 9000\n", "bad.yaml");
-  try {
-    (void)DdsConfig::from_section(bad.section("dds"));
-    FAIL() << "expected ConfigError";
-  } catch (const lfc::config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:3: dds.mocap.max_age_ms"), std::string::npos) << e.what();
-  }
-  const auto typo = lfc::config::Section::load_string("dds:\n  mocap:\n    max_age: 20\n", "typo.yaml");
-  EXPECT_THROW((void)DdsConfig::from_section(typo.section("dds")), lfc::config::ConfigError);
-  const auto topic = lfc::config::Section::load_string("dds:\n  mocap:\n    topic: /vrpn/pose\n", "t.yaml");
-  EXPECT_THROW((void)DdsConfig::from_section(topic.section("dds")), lfc::config::ConfigError);
-}
-
 // One (key, range) table: every key's just-outside value is refused the same way by loading and
 // by validate(), and the error names that key.
 TEST(MocapConfigKeys, LoadingAndValidateShareOneRangeTable) {
@@ -278,7 +251,7 @@ TEST(MocapConfigKeys, LoadingAndValidateShareOneRangeTable) {
     }
     const std::string yaml = "dds:\n  mocap:\n    " + std::string(k.key) + ": " + std::to_string(outside) + "\n";
     try {
-      (void)DdsConfig::from_section(lfc::config::Section::load_string(yaml, "k.yaml").section("dds"));
+      (void)config_from_section(lfc::config::Section::load_string(yaml, "k.yaml").section("dds").section("mocap"));
       ADD_FAILURE() << k.key << " = " << outside << " was loaded";
     } catch (const lfc::config::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("dds.mocap." + std::string(k.key)), std::string::npos) << e.what();
@@ -289,8 +262,8 @@ TEST(MocapConfigKeys, LoadingAndValidateShareOneRangeTable) {
 TEST(MocapConfigKeys, ACrossKeyRuleIsReportedAtTheKeyThatBreaksIt) {
   const auto load_error = [](const std::string& body) {
     try {
-      (void)DdsConfig::from_section(
-          lfc::config::Section::load_string("dds:\n  mocap:\n" + body, "x.yaml").section("dds"));
+      (void)config_from_section(
+          lfc::config::Section::load_string("dds:\n  mocap:\n" + body, "x.yaml").section("dds").section("mocap"));
     } catch (const lfc::config::ConfigError& e) {
       return std::string(e.what());
     }
@@ -309,4 +282,4 @@ TEST(MocapConfigKeys, ACrossKeyRuleIsReportedAtTheKeyThatBreaksIt) {
 }
 
 }  // namespace
-}  // namespace lfc::dds
+}  // namespace lfc::mocap

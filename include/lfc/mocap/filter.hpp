@@ -14,13 +14,14 @@
 // which validate their Config and throw std::invalid_argument naming the bad field.
 
 #include "lfc/common/config.hpp"
-#include "lfc/dds/types.hpp"
+#include "lfc/common/eigen_edge.hpp"
+#include "lfc/common/values.hpp"
 
 #include <array>
 #include <atomic>
 #include <cstdint>
 
-namespace lfc::dds {
+namespace lfc::mocap {
 
 /// How header stamps relate to the local clock.
 enum class StampMode : std::uint8_t {
@@ -67,6 +68,10 @@ struct MocapConfig {
   /// Throws lfc::config::KeyError (a std::invalid_argument) naming the first bad key and why.
   void validate() const;
 };
+
+/// Reads a MocapConfig from a `mocap` section (keys = field names, ranges from number_keys())
+/// and validates it; errors are ConfigErrors at the key's line. Not RT-safe.
+MocapConfig config_from_section(const config::Section& s);
 
 /// A pose as it came off DDS, before any processing.
 struct RawPose {
@@ -199,6 +204,21 @@ class RateMonitor {
   bool ok_ = false;
 };
 
+/// Mocap input counters and rates (lfc_msgs/msg/MocapStatus).
+struct MocapStatusOut {
+  double rate_hz = 0.0;
+  bool rate_ok = false;
+  double age_ms = 0.0;
+  double latency_ms = 0.0;
+  std::uint64_t received = 0;
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected_nan = 0;
+  std::uint64_t rejected_stale = 0;
+  std::uint64_t rejected_out_of_order = 0;
+  std::uint64_t rejected_jump = 0;
+  std::uint64_t rejected_future = 0;
+};
+
 /// The whole chain for one rigid body. RT-safe after construction.
 class MocapProcessor {
  public:
@@ -228,4 +248,4 @@ class MocapProcessor {
   double last_latency_ms_ = 0.0;
 };
 
-}  // namespace lfc::dds
+}  // namespace lfc::mocap

@@ -1,11 +1,11 @@
-#include "lfc/dds/mocap_filter.hpp"
+#include "lfc/mocap/filter.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace lfc::dds {
+namespace lfc::mocap {
 namespace {
 
 constexpr double kNsPerS = 1e9;
@@ -347,4 +347,4 @@ bool MocapProcessor::take_rate_change() noexcept {
   return c;
 }
 
-}  // namespace lfc::dds
+}  // namespace lfc::mocap
