@@ -109,6 +109,24 @@ flight::LevelDescent::Config descent_config_from_section(const Section& flight_s
   return c;
 }
 
+const std::array<config::NumberKey<CanConfig>, 4>& CanConfig::number_keys() {
+  static const std::array<config::NumberKey<CanConfig>, 4> keys{{
+      {"ahrs_timeout_ms", &CanConfig::ahrs_timeout_ms, Range{5, 5000}},
+      {"node_offline_ms", &CanConfig::node_offline_ms, Range{100, 60000}},
+      {"esc_status_timeout_ms", &CanConfig::esc_status_timeout_ms, Range{50, 60000}},
+      {"idle_command", &CanConfig::idle_command, Range{0, 0.3}},
+  }};
+  return keys;
+}
+
+const std::array<config::NumberKey<TelemetryConfig>, 2>& TelemetryConfig::number_keys() {
+  static const std::array<config::NumberKey<TelemetryConfig>, 2> keys{{
+      {"rate_hz", &TelemetryConfig::rate_hz, Range{0.1, 200}},
+      {"stats_log_period_s", &TelemetryConfig::stats_log_period_s, kPositive},
+  }};
+  return keys;
+}
+
 CanConfig can_config_from_section(const Section& s) {
   CanConfig c;
   c.backend = parse_can_backend(s.choice("backend", "socketcan", {"socketcan", "memory"}));
@@ -138,20 +156,16 @@ CanConfig can_config_from_section(const Section& s) {
   }
   if (c.node_id == c.fc_node_id) throw s.error("fc_node_id", "must differ from node_id");
   c.command_priority = static_cast<std::uint8_t>(s.integer("command_priority", c.command_priority, Range{0, 31}));
-  c.ahrs_timeout_ms = s.number("ahrs_timeout_ms", c.ahrs_timeout_ms, Range{5, 5000});
-  c.node_offline_ms = s.number("node_offline_ms", c.node_offline_ms, Range{100, 60000});
-  c.esc_status_timeout_ms = s.number("esc_status_timeout_ms", c.esc_status_timeout_ms, Range{50, 60000});
+  config::read_numbers(s, c, CanConfig::number_keys());
   c.esc_max_error_increase =
       static_cast<std::uint32_t>(s.integer("esc_max_error_increase", c.esc_max_error_increase, Range{0, 1e6}));
-  c.idle_command = s.number("idle_command", c.idle_command, Range{0, 0.3});
   s.finish();
   return c;
 }
 
 TelemetryConfig telemetry_config_from_section(const Section& s) {
   TelemetryConfig c;
-  c.rate_hz = s.number("rate_hz", c.rate_hz, Range{0.1, 200});
-  c.stats_log_period_s = s.number("stats_log_period_s", c.stats_log_period_s, kPositive);
+  config::read_numbers(s, c, TelemetryConfig::number_keys());
   c.trajectory_file = s.text("trajectory_file", "");
   c.stage_stamps_file = s.text("stage_stamps_file", "");
   s.finish();

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <string>
 
 namespace lfc::lfcd {
@@ -96,6 +99,26 @@ TEST(LfcdConfig, TelemetryErrors) {
   EXPECT_DOUBLE_EQ(telemetry_config_from_section(doc("rate_hz: 50")).rate_hz, 50.0);
   EXPECT_EQ(error_of([] { telemetry_config_from_section(doc("rate_hz: 0")); }),
             "lfcd.yaml:1: rate_hz: 0 is out of range [0.1, 200]");
+}
+
+// Each section's number keys are read through its one (key, range) table: a value past a key's
+// bound is refused at that key with the table's range, and an in-range value lands in its member.
+template <typename T, std::size_t N, typename Load>
+void check_table(const std::array<config::NumberKey<T>, N>& keys, Load load) {
+  for (const auto& k : keys) {
+    const double above = k.range.max + std::max(1.0, std::abs(k.range.max));  // still distinct when printed
+    EXPECT_EQ(error_of([&] { (void)load(doc(std::string(k.key) + ": " + config::format_number(above))); }),
+              "lfcd.yaml:1: " + std::string(k.key) + ": " + config::format_number(above) + " is out of range " +
+                  k.range.text());
+    const double inside = k.range.min + 0.5 * (std::min(k.range.max, k.range.min + 1.0) - k.range.min);
+    const T c = load(doc(std::string(k.key) + ": " + config::format_number(inside)));
+    EXPECT_NEAR(c.*k.field, inside, 1e-6 * (1.0 + inside)) << k.key;
+  }
+}
+
+TEST(LfcdConfig, CanAndTelemetryNumberKeysComeFromTheirTables) {
+  check_table(CanConfig::number_keys(), [](const Section& s) { return can_config_from_section(s); });
+  check_table(TelemetryConfig::number_keys(), [](const Section& s) { return telemetry_config_from_section(s); });
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "lfc/flight/level_descent.hpp"
 #include "lfc/flight/state_machine.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct CanConfig {
   double esc_status_timeout_ms = 1200.0;  ///< esc.Status older than this: ESC offline (PX4)
   std::uint32_t esc_max_error_increase = 10;  ///< error_count growth per second above: unhealthy
   double idle_command = 0.05;          ///< motor command fraction [0, 1] while ARMED on the ground
+
+  /// The number keys of the can section with their ranges (loading uses this one table).
+  static const std::array<config::NumberKey<CanConfig>, 4>& number_keys();
 };
 
 struct TelemetryConfig {
@@ -55,6 +59,9 @@ struct TelemetryConfig {
   /// "" = off; else a text file of per-stage stamps for every mocap sample that drove a CAN
   /// command (lfc-bench's stage B reads it; format in threads/can_interface/stage_stamps.hpp).
   std::string stage_stamps_file;
+
+  /// The number keys of the telemetry section with their ranges (loading uses this one table).
+  static const std::array<config::NumberKey<TelemetryConfig>, 2>& number_keys();
 };
 
 /// Parsers of the daemon's own sections (each calls finish() on its section).
