@@ -6,5 +6,5 @@ add_library(lfc_flight
 )
 add_library(lfc::flight ALIAS lfc_flight)
 target_include_directories(lfc_flight PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(lfc_flight PUBLIC Eigen3::Eigen)
+target_link_libraries(lfc_flight PUBLIC lfc::common Eigen3::Eigen)  # common: the config key tables
 lfc_target_warnings(lfc_flight)

@@ -137,7 +137,36 @@ bool is_failsafe(Reason r) noexcept {
          v <= static_cast<std::uint8_t>(Reason::kGeofenceHoldElapsed);
 }
 
+const std::array<config::NumberKey<Config>, 16>& Config::number_keys() {
+  using config::Range;
+  static const std::array<config::NumberKey<Config>, 16> keys{{
+      {"mocap_stale_ms", &Config::mocap_stale_ms, Range{1, 10000}},
+      {"mocap_lost_ms", &Config::mocap_lost_ms, Range{1, 10000}},
+      {"mocap_min_rate_hz", &Config::mocap_min_rate_hz, Range{1, 1000}},
+      {"mocap_max_rate_hz", &Config::mocap_max_rate_hz, Range{1, 1000}},
+      {"takeoff_height_m", &Config::takeoff_height_m, Range{0.1, 10}},
+      {"takeoff_tolerance_m", &Config::takeoff_tolerance_m, Range{0.01, 1}},
+      {"land_speed_mps", &Config::land_speed_mps, Range{0.05, 2}},
+      {"landed_height_m", &Config::landed_height_m, Range{0.01, 1}},
+      {"landed_speed_mps", &Config::landed_speed_mps, Range{0.01, 1}},
+      {"landed_time_s", &Config::landed_time_s, Range{0, 10}},
+      {"blind_descent_speed_mps", &Config::blind_descent_speed_mps, Range{0.05, 1}},
+      {"blind_landing_margin_s", &Config::blind_landing_margin_s, Range{0, 30}},
+      {"deadline_window_s", &Config::deadline_window_s, Range{0.01, 600}},
+      {"ahrs_hold_ms", &Config::ahrs_hold_ms, Range{1, 60000}},
+      {"ahrs_land_ms", &Config::ahrs_land_ms, Range{1, 60000}},
+      {"fc_lost_ms", &Config::fc_lost_ms, Range{1, 600000}},
+  }};
+  return keys;
+}
+
 StateMachine::StateMachine(const Config& config) : cfg_(config) {
+  // Each key's range first (the table the loader reads through), then the rules between keys.
+  try {
+    config::check_numbers(cfg_, Config::number_keys());
+  } catch (const config::KeyError& e) {
+    throw std::invalid_argument(std::string("flight::Config.") + e.what());
+  }
   require(positive(cfg_.mocap_stale_ms), "mocap_stale_ms", "must be > 0");
   require(positive(cfg_.mocap_lost_ms) && cfg_.mocap_lost_ms > cfg_.mocap_stale_ms, "mocap_lost_ms",
           "must be > mocap_stale_ms");

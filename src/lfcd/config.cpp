@@ -43,34 +43,19 @@ void require_above(const Section& s, const char* key, double value, const char* 
 
 flight::Config flight_config_from_section(const Section& s) {
   flight::Config c;
-  c.mocap_stale_ms = s.number("mocap_stale_ms", c.mocap_stale_ms, Range{1, 10000});
-  c.mocap_lost_ms = s.number("mocap_lost_ms", c.mocap_lost_ms, Range{1, 10000});
+  config::read_numbers(s, c, flight::Config::number_keys());
   require_above(s, "mocap_lost_ms", c.mocap_lost_ms, "mocap_stale_ms", c.mocap_stale_ms);
-  c.mocap_min_rate_hz = s.number("mocap_min_rate_hz", c.mocap_min_rate_hz, Range{1, 1000});
-  c.mocap_max_rate_hz = s.number("mocap_max_rate_hz", c.mocap_max_rate_hz, Range{1, 1000});
   if (c.mocap_max_rate_hz <= c.mocap_min_rate_hz) {
     throw s.error("mocap_max_rate_hz", "must be greater than mocap_min_rate_hz");
   }
-  c.takeoff_height_m = s.number("takeoff_height_m", c.takeoff_height_m, Range{0.1, 10});
-  c.takeoff_tolerance_m = s.number("takeoff_tolerance_m", c.takeoff_tolerance_m, Range{0.01, 1});
-  c.land_speed_mps = s.number("land_speed_mps", c.land_speed_mps, Range{0.05, 2});
-  c.landed_height_m = s.number("landed_height_m", c.landed_height_m, Range{0.01, 1});
-  c.landed_speed_mps = s.number("landed_speed_mps", c.landed_speed_mps, Range{0.01, 1});
-  c.landed_time_s = s.number("landed_time_s", c.landed_time_s, Range{0, 10});
-  c.blind_descent_speed_mps = s.number("blind_descent_speed_mps", c.blind_descent_speed_mps, Range{0.05, 1});
-  c.blind_landing_margin_s = s.number("blind_landing_margin_s", c.blind_landing_margin_s, Range{0, 30});
   c.esc_failure_action = s.choice("esc_failure_action", "land", {"land", "stop"}) == "stop"
                              ? flight::EscFailureAction::kStop
                              : flight::EscFailureAction::kLand;
   c.deadline_miss_limit =
       static_cast<std::uint32_t>(s.integer("deadline_miss_limit", c.deadline_miss_limit, Range{0, 100000}));
-  c.deadline_window_s = s.number("deadline_window_s", c.deadline_window_s, Range{0.01, 600});
   c.deadline_land_windows =
       static_cast<std::uint32_t>(s.integer("deadline_land_windows", c.deadline_land_windows, Range{1, 600}));
-  c.ahrs_hold_ms = s.number("ahrs_hold_ms", c.ahrs_hold_ms, Range{1, 60000});
-  c.ahrs_land_ms = s.number("ahrs_land_ms", c.ahrs_land_ms, Range{1, 60000});
   require_above(s, "ahrs_land_ms", c.ahrs_land_ms, "ahrs_hold_ms", c.ahrs_hold_ms);
-  c.fc_lost_ms = s.number("fc_lost_ms", c.fc_lost_ms, Range{1, 600000});
   require_above(s, "fc_lost_ms", c.fc_lost_ms, "ahrs_land_ms", c.ahrs_land_ms, true);
   if (s.has("geofence")) {
     const Section g = s.section("geofence");

@@ -824,5 +824,20 @@ TEST(FlightConfig, RejectsInvertedGeofence) {
   }
 }
 
+// The constructor checks the same key table the loader reads through: a value outside a key's
+// range is refused naming the key, even where no cross-key rule would catch it.
+TEST(FlightConfig, ChecksEveryKeyOfItsTable) {
+  for (const auto& k : Config::number_keys()) {
+    Config c;
+    c.*k.field = k.range.max * 2.0 + 1.0;
+    try {
+      StateMachine sm(c);
+      ADD_FAILURE() << k.key << " = " << c.*k.field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("flight::Config.") + k.key), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lfc::flight

@@ -110,15 +110,18 @@ void check_table(const std::array<config::NumberKey<T>, N>& keys, Load load) {
     EXPECT_EQ(error_of([&] { (void)load(doc(std::string(k.key) + ": " + config::format_number(above))); }),
               "lfcd.yaml:1: " + std::string(k.key) + ": " + config::format_number(above) + " is out of range " +
                   k.range.text());
-    const double inside = k.range.min + 0.5 * (std::min(k.range.max, k.range.min + 1.0) - k.range.min);
+    // 1 % off the default: inside the range, and clear of the keys' cross rules.
+    const double fallback = T{}.*k.field;
+    const double inside = fallback != 0.0 ? 1.01 * fallback : k.range.min + 0.5 * (std::min(k.range.max, k.range.min + 1.0) - k.range.min);
     const T c = load(doc(std::string(k.key) + ": " + config::format_number(inside)));
     EXPECT_NEAR(c.*k.field, inside, 1e-6 * (1.0 + inside)) << k.key;
   }
 }
 
-TEST(LfcdConfig, CanAndTelemetryNumberKeysComeFromTheirTables) {
+TEST(LfcdConfig, FlightCanAndTelemetryNumberKeysComeFromTheirTables) {
   check_table(CanConfig::number_keys(), [](const Section& s) { return can_config_from_section(s); });
   check_table(TelemetryConfig::number_keys(), [](const Section& s) { return telemetry_config_from_section(s); });
+  check_table(flight::Config::number_keys(), [](const Section& s) { return flight_config_from_section(s); });
 }
 
 }  // namespace

@@ -38,8 +38,11 @@
 // command() are RT-safe (no allocation, no locks, no exceptions, no I/O). The constructor
 // validates its Config and throws std::invalid_argument naming the field; not RT-safe.
 
+#include "lfc/common/config.hpp"
+
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 
 namespace lfc::flight {
@@ -169,6 +172,10 @@ struct Config {
   Eigen::Vector3d geofence_min_W_m{-3.0, -3.0, -0.5};
   Eigen::Vector3d geofence_max_W_m{3.0, 3.0, 2.5};
   double geofence_hold_s = 2.0;
+
+  /// The number keys of lfcd.yaml's flight section with their ranges: the one table that the
+  /// loader reads through and the StateMachine's constructor checks (besides its cross-key rules).
+  static const std::array<config::NumberKey<Config>, 16>& number_keys();
 };
 
 /// Everything the state machine looks at, sampled once per step. Unset means "not known":
