@@ -24,6 +24,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # every JSON document the programs write
+find_package(CLI11 REQUIRED)               # every program's command line
 include(LfcIdl)
 
 enable_testing()

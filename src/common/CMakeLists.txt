@@ -1,9 +1,11 @@
 add_library(lfc_common
+  cli.cpp
   config.cpp
 )
 add_library(lfc::common ALIAS lfc_common)
 target_include_directories(lfc_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(lfc_common PUBLIC yaml-cpp)
+# cli.hpp (command lines) and json.hpp (JSON documents) expose CLI11 and nlohmann-json.
+target_link_libraries(lfc_common PUBLIC yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 lfc_target_warnings(lfc_common)
 # Where the config/ folder lives, for tools that resolve names like "ardrone2".
 target_compile_definitions(lfc_common PUBLIC LFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
