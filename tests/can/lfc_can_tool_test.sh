@@ -42,8 +42,8 @@ case "$case_name" in
     printf '(1702000000.100000) vcan0 0004060A#AE7F64032002C081\n(1702000000.100100) vcan0 0004060A#6401F405602BC021\n(1702000000.100200) vcan0 0004060A#880341\n(1702000000.2) vcan0 1001550A#7856341200CDABC0\n' >"$tmp/in"
     "$tool" decode --stamps <"$tmp/in" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"
     expect_rc 0
-    expect_out '{"type":"uavcan.equipment.esc.RawCommand","src":10,"prio":0,"tid":1,"t":1702000000.100200,"cmd":[100,200,300,400,500,600,700,800]}
-{"type":"uavcan.protocol.NodeStatus","src":10,"prio":16,"tid":0,"t":1702000000.200000,"uptime_sec":305419896,"health":0,"mode":0,"sub_mode":0,"vendor_specific_status_code":43981}' ;;
+    expect_out '{"type":"uavcan.equipment.esc.RawCommand","src":10,"prio":0,"tid":1,"t":1702000000.1002,"cmd":[100,200,300,400,500,600,700,800]}
+{"type":"uavcan.protocol.NodeStatus","src":10,"prio":16,"tid":0,"t":1702000000.2,"uptime_sec":305419896,"health":0,"mode":0,"sub_mode":0,"vendor_specific_status_code":43981}' ;;
   round_trip_every_type)
     "$tool" encode lfc.AttitudeSetpoint armed=true yaw_mode=1 roll=0.25 pitch=-0.5 yaw=1.5 thrust=0.625 --src 100 --tid 3 >"$tmp/in" || fail "encode AttitudeSetpoint"
     "$tool" encode uavcan.equipment.esc.Status error_count=7 voltage=16.5 current=-2.25 temperature=310 rpm=-12345 power_rating_pct=55 esc_index=3 --src 21 --tid 31 >>"$tmp/in" || fail "encode Status"

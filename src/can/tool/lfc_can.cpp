@@ -33,7 +33,9 @@
 #include "lfc/can/dronecan/messages.hpp"
 #include "lfc/can/dronecan/transfer.hpp"
 #include "lfc/can/socketcan.hpp"
+#include "lfc/common/cli.hpp"
 #include "lfc/common/clock.hpp"
+#include "lfc/common/json.hpp"
 
 namespace dc = lfc::dronecan;
 
@@ -238,70 +240,74 @@ std::size_t encode_type(const std::string& type, Fields& f, std::uint8_t prio, s
 }
 
 // ---------------------------------------------------------------------------------------------
-// JSON output
+// JSON output (lfc::json: one object per transfer, on one line; a float prints in its shortest
+// form, NaN/inf as null)
 
-std::string json_float(float v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
+using lfc::json::Json;
 
 template <typename Range>
-std::string json_floats(const Range& r, std::size_t n) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < n; ++i) s += (i != 0 ? "," : "") + json_float(r[i]);
-  return s + "]";
+Json json_floats(const Range& r, std::size_t n) {
+  Json a = Json::array();
+  for (std::size_t i = 0; i < n; ++i) a.push_back(lfc::json::number(r[i]));
+  return a;
 }
 
-/// Returns the JSON fields of a decoded payload (",\"key\":value..."), or false.
-bool fields_json(const dc::RxTransfer& t, std::string& out) {
+/// Adds the fields of a decoded payload to `out`, or returns false.
+bool fields_json(const dc::RxTransfer& t, Json& out) {
   switch (t.type->dtid) {
     case dc::NodeStatus::kDtid: {
       dc::NodeStatus m;
       if (!dc::decode(t.payload, m)) return false;
-      out = ",\"uptime_sec\":" + std::to_string(m.uptime_sec) + ",\"health\":" + std::to_string(m.health) +
-            ",\"mode\":" + std::to_string(m.mode) + ",\"sub_mode\":" + std::to_string(m.sub_mode) +
-            ",\"vendor_specific_status_code\":" + std::to_string(m.vendor_specific_status_code);
+      out["uptime_sec"] = m.uptime_sec;
+      out["health"] = m.health;
+      out["mode"] = m.mode;
+      out["sub_mode"] = m.sub_mode;
+      out["vendor_specific_status_code"] = m.vendor_specific_status_code;
       return true;
     }
     case dc::RawCommand::kDtid: {
       dc::RawCommand m;
       if (!dc::decode(t.payload, m)) return false;
-      out = ",\"cmd\":[";
-      for (std::size_t i = 0; i < m.cmd_count; ++i) out += (i != 0 ? "," : "") + std::to_string(m.cmd[i]);
-      out += "]";
+      Json cmd = Json::array();
+      for (std::size_t i = 0; i < m.cmd_count; ++i) cmd.push_back(m.cmd[i]);
+      out["cmd"] = std::move(cmd);
       return true;
     }
     case dc::EscStatus::kDtid: {
       dc::EscStatus m;
       if (!dc::decode(t.payload, m)) return false;
-      out = ",\"error_count\":" + std::to_string(m.error_count) + ",\"voltage\":" + json_float(m.voltage) +
-            ",\"current\":" + json_float(m.current) + ",\"temperature\":" + json_float(m.temperature) +
-            ",\"rpm\":" + std::to_string(m.rpm) + ",\"power_rating_pct\":" + std::to_string(m.power_rating_pct) +
-            ",\"esc_index\":" + std::to_string(m.esc_index);
+      out["error_count"] = m.error_count;
+      out["voltage"] = lfc::json::number(m.voltage);
+      out["current"] = lfc::json::number(m.current);
+      out["temperature"] = lfc::json::number(m.temperature);
+      out["rpm"] = m.rpm;
+      out["power_rating_pct"] = m.power_rating_pct;
+      out["esc_index"] = m.esc_index;
       return true;
     }
     case dc::AhrsSolution::kDtid: {
       dc::AhrsSolution m;
       if (!dc::decode(t.payload, m)) return false;
-      out = ",\"timestamp\":{\"usec\":" + std::to_string(m.timestamp_usec) + "}" +
-            ",\"orientation_xyzw\":" + json_floats(m.orientation_xyzw, 4) +
-            ",\"orientation_covariance\":" + json_floats(m.orientation_covariance.v, m.orientation_covariance.count) +
-            ",\"angular_velocity\":" + json_floats(m.angular_velocity, 3) +
-            ",\"angular_velocity_covariance\":" +
-            json_floats(m.angular_velocity_covariance.v, m.angular_velocity_covariance.count) +
-            ",\"linear_acceleration\":" + json_floats(m.linear_acceleration, 3) +
-            ",\"linear_acceleration_covariance\":" +
-            json_floats(m.linear_acceleration_covariance.v, m.linear_acceleration_covariance.count);
+      out["timestamp"] = {{"usec", m.timestamp_usec}};
+      out["orientation_xyzw"] = json_floats(m.orientation_xyzw, 4);
+      out["orientation_covariance"] = json_floats(m.orientation_covariance.v, m.orientation_covariance.count);
+      out["angular_velocity"] = json_floats(m.angular_velocity, 3);
+      out["angular_velocity_covariance"] =
+          json_floats(m.angular_velocity_covariance.v, m.angular_velocity_covariance.count);
+      out["linear_acceleration"] = json_floats(m.linear_acceleration, 3);
+      out["linear_acceleration_covariance"] =
+          json_floats(m.linear_acceleration_covariance.v, m.linear_acceleration_covariance.count);
       return true;
     }
     case dc::AttitudeSetpoint::kDtid: {
       dc::AttitudeSetpoint m;
       if (!dc::decode(t.payload, m)) return false;
-      out = std::string(",\"armed\":") + (m.armed ? "true" : "false") + ",\"yaw_mode\":" + std::to_string(m.yaw_mode) +
-            ",\"roll\":" + json_float(m.roll) + ",\"pitch\":" + json_float(m.pitch) + ",\"yaw\":" + json_float(m.yaw) +
-            ",\"thrust\":" + json_float(m.thrust);
+      out["armed"] = m.armed;
+      out["yaw_mode"] = m.yaw_mode;
+      out["roll"] = lfc::json::number(m.roll);
+      out["pitch"] = lfc::json::number(m.pitch);
+      out["yaw"] = lfc::json::number(m.yaw);
+      out["thrust"] = lfc::json::number(m.thrust);
       return true;
     }
     default:
@@ -319,20 +325,16 @@ class Decoder {
     if (s == dc::RxStatus::consumed) return;
     if (s == dc::RxStatus::complete) {
       const dc::RxTransfer& t = rx_.transfer();
-      std::string fields;
-      if (!fields_json(t, fields)) {
+      Json j = {{"type", t.type->name}, {"src", t.src}, {"prio", t.priority}, {"tid", t.transfer_id}};
+      // The capture time in s, from whole microseconds (exact in a double).
+      if (stamps_ && now_ns != 0) j["t"] = lfc::json::number(static_cast<double>(now_ns / 1000) / 1e6);
+      if (!fields_json(t, j)) {
         std::fprintf(stderr, "lfc-can: %s: %s transfer from node %u (%zu bytes) does not decode\n", where.c_str(),
                      t.type->name, t.src, t.payload.size());
         malformed_ = true;
         return;
       }
-      char stamp[48] = "";
-      if (stamps_ && now_ns != 0) {
-        std::snprintf(stamp, sizeof stamp, ",\"t\":%lld.%06lld", static_cast<long long>(now_ns / 1'000'000'000),
-                      static_cast<long long>((now_ns % 1'000'000'000) / 1000));
-      }
-      std::printf("{\"type\":\"%s\",\"src\":%u,\"prio\":%u,\"tid\":%u%s%s}\n", t.type->name, t.src, t.priority,
-                  t.transfer_id, stamp, fields.c_str());
+      std::printf("%s\n", lfc::json::dump(j).c_str());
       std::fflush(stdout);
       ++transfers_;
       return;
@@ -362,10 +364,26 @@ class Decoder {
   std::size_t transfers_ = 0;
 };
 
-int cmd_encode(const std::vector<std::string>& args) {
+/// One subcommand's command line as CLI11 took it.
+struct Line {
+  std::vector<std::string> words;  ///< the positionals: encode TYPE key=value..., decode FILE, dump IFACE
+  std::vector<std::string> extra;  ///< what no option or positional took, in order
+  const CLI::App* app = nullptr;
+  [[nodiscard]] std::optional<std::string> value(const std::string& name) const {
+    const auto v = lfc::cli::values(*app, name, 1);
+    return v ? std::optional<std::string>(v->front()) : std::nullopt;
+  }
+};
+
+int cmd_encode(const Line& cl) {
+  for (const std::string& a : cl.extra) {
+    if (a.rfind("--", 0) == 0) throw UsageError("unknown option '" + a + "'");
+  }
+  std::vector<std::string> args = cl.words;
+  for (const std::string& a : cl.extra) args.push_back(a);  // e.g. "-x": a key=value word, as ever
   if (args.empty()) throw UsageError("encode needs a TYPE");
   const std::string type = args[0];
-  std::vector<std::string> kv;
+  const std::vector<std::string> kv(args.begin() + 1, args.end());
   long src = 127, prio = -1, tid = 0;
   auto number = [](const std::string& opt, const std::string& v, long lo, long hi) {
     char* end = nullptr;
@@ -375,20 +393,9 @@ int cmd_encode(const std::vector<std::string>& args) {
     }
     return n;
   };
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--src" || a == "--prio" || a == "--tid") {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      const std::string& v = args[++i];
-      if (a == "--src") src = number(a, v, 1, 127);
-      if (a == "--prio") prio = number(a, v, 0, 31);
-      if (a == "--tid") tid = number(a, v, 0, 31);
-    } else if (a.rfind("--", 0) == 0) {
-      throw UsageError("unknown option '" + a + "'");
-    } else {
-      kv.push_back(a);
-    }
-  }
+  if (const auto v = cl.value("--src")) src = number("--src", *v, 1, 127);
+  if (const auto v = cl.value("--prio")) prio = number("--prio", *v, 0, 31);
+  if (const auto v = cl.value("--tid")) tid = number("--tid", *v, 0, 31);
   if (prio < 0) prio = (type == dc::NodeStatus::kName || type == dc::EscStatus::kName) ? dc::kPriorityLow : dc::kPriorityHighest;
   Fields f(type, kv);
   std::array<lfc::can::Frame, dc::kMaxTransferFrames> frames{};
@@ -396,17 +403,17 @@ int cmd_encode(const std::vector<std::string>& args) {
                                     static_cast<std::uint8_t>(tid), frames);
   if (n == 0) throw UsageError("cannot encode " + type + " with these values");
   for (std::size_t i = 0; i < n; ++i) {
-    char line[32];
-    dc::format_frame(frames[i], line);
-    std::printf("%s\n", line);
+    char text[32];
+    dc::format_frame(frames[i], text);
+    std::printf("%s\n", text);
   }
   return 0;
 }
 
-int cmd_decode(std::vector<std::string> args) {
-  const auto flag = std::find(args.begin(), args.end(), "--stamps");
-  const bool stamps = flag != args.end();
-  if (stamps) args.erase(flag);
+int cmd_decode(const Line& cl) {
+  const bool stamps = lfc::cli::values(*cl.app, "--stamps", 0).has_value();
+  std::vector<std::string> args = cl.words;
+  for (const std::string& a : cl.extra) args.push_back(a);  // an unknown --word is a FILE name, as ever
   if (args.size() > 1) throw UsageError("decode takes at most one FILE");
   std::string name = args.empty() ? "-" : args[0];
   std::ifstream file;
@@ -448,17 +455,17 @@ int cmd_decode(std::vector<std::string> args) {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-int cmd_dump(const std::vector<std::string>& args) {
-  if (args.empty()) throw UsageError("dump needs an IFACE");
+int cmd_dump(const Line& cl) {
+  if (cl.words.empty()) throw UsageError("dump needs an IFACE");
+  if (cl.words.size() > 1) throw UsageError("unknown dump argument '" + cl.words[1] + "'");
+  if (!cl.extra.empty()) throw UsageError("unknown dump argument '" + cl.extra.front() + "'");
+  const std::vector<std::string>& args = cl.words;
   long count = -1;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if ((args[i] == "-n" || args[i] == "--count") && i + 1 < args.size()) {
+  for (const char* name : {"-n", "--count"}) {
+    if (const auto v = cl.value(name)) {
       char* end = nullptr;
-      count = std::strtol(args[i + 1].c_str(), &end, 10);
-      if (*end != '\0' || count < 1) throw UsageError("-n '" + args[i + 1] + "' is not a positive integer");
-      ++i;
-    } else {
-      throw UsageError("unknown dump argument '" + args[i] + "'");
+      count = std::strtol(v->c_str(), &end, 10);
+      if (*end != '\0' || count < 1) throw UsageError("-n '" + *v + "' is not a positive integer");
     }
   }
   std::unique_ptr<lfc::can::Socket> sock;
@@ -509,12 +516,46 @@ int main(int argc, char** argv) {
     return args.empty() ? kExitUsage : 0;
   }
   const std::string cmd = args[0];
-  args.erase(args.begin());
+  CLI::App app("a DroneCAN tool", "lfc-can");
+  lfc::cli::configure(app);
+  std::array<Line, 3> lines;
+  CLI::App* encode = app.add_subcommand("encode");
+  encode->add_option("words", lines[0].words);
+  encode->add_option("--src");
+  encode->add_option("--prio");
+  encode->add_option("--tid");
+  CLI::App* decode = app.add_subcommand("decode");
+  decode->add_option("words", lines[1].words);
+  decode->add_flag("--stamps");
+  CLI::App* dump = app.add_subcommand("dump");
+  dump->add_option("words", lines[2].words);
+  dump->add_option("-n");
+  dump->add_option("--count");
+  app.require_subcommand(0, 1);
+  const std::array<CLI::App*, 3> subs{encode, decode, dump};
   try {
-    if (cmd == "encode") return cmd_encode(args);
-    if (cmd == "decode") return cmd_decode(args);
-    if (cmd == "dump") return cmd_dump(args);
-    throw UsageError("unknown command '" + cmd + "'");
+    std::size_t which = subs.size();
+    for (std::size_t i = 0; i < subs.size(); ++i) {
+      if (subs[i]->get_name() == cmd) which = i;
+    }
+    if (which == subs.size()) throw UsageError("unknown command '" + cmd + "'");
+    const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+    if (parsed.help) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (parsed.error) {
+      if (parsed.error->kind != lfc::cli::ArgError::Kind::kMissingValue) throw UsageError(parsed.error->message);
+      // An option without its value: dump has always called that an unknown argument.
+      throw UsageError(cmd == "dump" ? "unknown dump argument '" + parsed.error->argument + "'"
+                                     : parsed.error->argument + " needs a value");
+    }
+    Line& line = lines[which];
+    line.app = subs[which];
+    line.extra = lfc::cli::unknown(app);
+    if (cmd == "encode") return cmd_encode(line);
+    if (cmd == "decode") return cmd_decode(line);
+    return cmd_dump(line);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lfc-can: %s: %s\n%s", cmd.c_str(), e.what(), kUsage);
     return kExitUsage;
