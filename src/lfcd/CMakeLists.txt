@@ -10,8 +10,8 @@ target_include_directories(lfc_lfcd_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(lfc_lfcd_core PUBLIC lfc::common lfc::flight)
 lfc_target_warnings(lfc_lfcd_core)
 
-# The daemon: its threads (src/lfcd/threads/<stage>/), its non-RT I/O (src/lfcd/io/) and the
-# composition root (main.cpp). Needs every I/O component.
+# The daemon: its threads (src/lfcd/threads/<stage>/), its non-RT I/O (src/lfcd/io/), the 10 Hz
+# supervisor and the run's statistics (src/lfcd/supervisor/) and the composition root (main.cpp). Needs every I/O component.
 if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenario)
   add_library(lfc_lfcd
     daemon_config.cpp
@@ -23,6 +23,8 @@ if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenar
     threads/can_interface/stage_stamps.cpp
     io/command_io.cpp
     io/telemetry.cpp
+    supervisor/supervisor.cpp
+    supervisor/run_stats.cpp
   )
   add_library(lfc::lfcd ALIAS lfc_lfcd)
   target_include_directories(lfc_lfcd PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})

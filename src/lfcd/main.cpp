@@ -5,8 +5,9 @@
 //   mocap_input --MocapState--> reference_generator --ReferenceState--> position_loop
 //       --AttitudeCommand--> can_interface          (each arrow a LatestValue whose Event wakes
 //                                                     the next thread: event-driven chain)
-//   non-RT: command I/O (commands, acks, obstacles), telemetry, the supervisor (this thread:
-//   signals, deadline monitors, sd_notify READY/WATCHDOG, statistics).
+//   non-RT: command I/O (commands, acks, obstacles), telemetry, the supervisor (this thread,
+//   supervisor/supervisor.hpp: signals, deadline monitors, sd_notify WATCHDOG, statistics log);
+//   at the end the run's statistics file (supervisor/run_stats.hpp).
 //
 // Exit status: 0 after SIGINT/SIGTERM (stop commands sent), 2 for a bad config or command
 // line, 1 when start-up fails (no CAN interface, DDS error).
@@ -17,19 +18,22 @@
 
 #include "lfc/can/memory_bus.hpp"
 #include "lfc/can/node.hpp"
+#include "lfc/common/cli.hpp"
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/entities.hpp"
 #include "lfc/dds/mocap_reader.hpp"
 #include "lfc/lfcd/daemon_config.hpp"
-#include "lfc/lfcd/link_watch.hpp"
 #include "lfc/lfcd/sd_notify.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 #include "lfc/rt/alloc_guard.hpp"
 #include "lfc/rt/event.hpp"
 #include "lfc/rt/latest_value.hpp"
+#include "lfc/rt/monitor_board.hpp"
 #include "lfc/rt/thread.hpp"
 #include "io/command_io.hpp"
 #include "io/telemetry.hpp"
+#include "supervisor/run_stats.hpp"
+#include "supervisor/supervisor.hpp"
 #include "threads/can_interface/can_interface.hpp"
 #include "threads/can_interface/memory_listener.hpp"
 #include "threads/can_interface/stage_stamps.hpp"
@@ -39,11 +43,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
 #include <csignal>
-#include <ctime>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,45 +53,6 @@
 
 namespace lfc::lfcd {
 namespace {
-
-void write_stats(const std::string& path, const std::vector<const rt::ThreadMonitor*>& monitors,
-                 const CanInterface& can_if, const MissionMetrics& mission, flight::State final_state,
-                 const std::string& inputs_json, std::int64_t run_ns) {
-  std::ofstream js(path);
-  if (!js) {
-    spdlog::error("stats_file: cannot write '{}'", path);
-    return;
-  }
-  std::uint64_t misses = 0;
-  js << "{\n  \"threads\": [\n";
-  for (std::size_t i = 0; i < monitors.size(); ++i) {
-    const rt::ThreadStats s = monitors[i]->snapshot();
-    misses += s.missed_deadlines;
-    js << "    {\"name\": \"" << monitors[i]->config().name << "\", \"period_us\": "
-       << monitors[i]->config().period_ns / 1000 << ", \"deadline_us\": " << monitors[i]->config().deadline_ns / 1000
-       << ", \"cycles\": " << s.cycles << ", \"deadline_misses\": " << s.missed_deadlines
-       << ", \"overruns\": " << s.overruns << ", \"wake_latency_p99_us\": " << s.wake_latency.p99_ns / 1000
-       << ", \"wake_latency_max_us\": " << s.wake_latency.max_ns / 1000
-       << ", \"exec_time_p99_us\": " << s.exec_time.p99_ns / 1000
-       << ", \"exec_time_max_us\": " << s.exec_time.max_ns / 1000 << "}" << (i + 1 < monitors.size() ? "," : "")
-       << "\n";
-  }
-  const rt::HistogramSummary lat = can_if.latency().summary();
-  const auto counters = rt::alloc_guard::counters();
-  js << "  ],\n  \"deadline_misses\": " << misses << ",\n  \"mocap_to_can_latency_us\": {\"p50\": "
-     << static_cast<double>(lat.p50_ns) / 1e3 << ", \"p99\": " << static_cast<double>(lat.p99_ns) / 1e3
-     << ", \"max\": " << static_cast<double>(lat.max_ns) / 1e3 << ", \"mean\": " << static_cast<double>(lat.mean_ns) / 1e3
-     << ", \"count\": " << lat.count << "},\n  \"mission\": {\"flown\": " << (mission.flown ? "true" : "false")
-     << ", \"duration_s\": " << mission.duration_s << ", \"max_deviation_m\": " << mission.max_deviation_m
-     << ", \"rms_tracking_error_m\": " << mission.rms_tracking_error_m
-     << ", \"final_error_m\": " << mission.final_error_m
-     << ", \"min_clearance_m\": " << (mission.flown ? mission.min_clearance_m : -1.0) << "},\n"
-     << "  \"final_state\": \"" << flight::to_string(final_state) << "\",\n"
-     << "  \"alloc_guard\": {\"installed\": " << (rt::alloc_guard::installed() ? "true" : "false")
-     << ", \"violations\": " << counters.violations << "},\n"
-     << inputs_json << "  \"commands_sent\": " << can_if.commands_sent() << ",\n  \"stop_commands_sent\": " << can_if.stops_sent()
-     << ",\n  \"run_s\": " << static_cast<double>(run_ns) * 1e-9 << "\n}\n";
-}
 
 constexpr const char* kUsage =
     "usage: lfcd [--config config/lfcd.yaml] [--can-backend socketcan|memory] [--stage-stamps FILE]";
@@ -104,29 +66,39 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "lfcd: warning: library threads keep glibc's default stack size\n");
   }
   std::string config_path = "config/lfcd.yaml";
+  std::string backend_text;
+  std::string stage_stamps_text;
+  CLI::App app("lfc's companion-computer flight daemon", "lfcd");
+  cli::configure(app);
+  app.add_option("--config", config_path);
+  CLI::Option* backend_opt = app.add_option("--can-backend", backend_text);
+  CLI::Option* stamps_opt = app.add_option("--stage-stamps", stage_stamps_text);
+  const cli::Parsed parsed = cli::parse(app, argc, argv);
+  if (parsed.help) {
+    std::printf("%s\n", kUsage);
+    return 0;
+  }
+  const std::vector<std::string> extra = cli::unknown(app);
+  if (parsed.error || !extra.empty()) {
+    // An option without its value is an unknown argument, as it always was here.
+    const std::string what = !parsed.error ? "unknown argument '" + extra.front() + "'"
+                             : parsed.error->kind == cli::ArgError::Kind::kMissingValue
+                                 ? "unknown argument '" + parsed.error->argument + "'"
+                                 : parsed.error->message;
+    std::fprintf(stderr, "lfcd: %s (%s)\n", what.c_str(), kUsage);
+    return 2;
+  }
   std::optional<CanBackend> backend_override;
-  std::optional<std::string> stage_stamps_override;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) {
-      config_path = argv[++i];
-    } else if (a == "--can-backend" && i + 1 < argc) {
-      try {
-        backend_override = parse_can_backend(argv[++i]);
-      } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "lfcd: --can-backend: %s\n", e.what());
-        return 2;
-      }
-    } else if (a == "--stage-stamps" && i + 1 < argc) {
-      stage_stamps_override = argv[++i];
-    } else if (a == "-h" || a == "--help") {
-      std::printf("%s\n", kUsage);
-      return 0;
-    } else {
-      std::fprintf(stderr, "lfcd: unknown argument '%s' (%s)\n", a.c_str(), kUsage);
+  if (backend_opt->count() > 0) {
+    try {
+      backend_override = parse_can_backend(backend_text);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "lfcd: --can-backend: %s\n", e.what());
       return 2;
     }
   }
+  std::optional<std::string> stage_stamps_override;
+  if (stamps_opt->count() > 0) stage_stamps_override = stage_stamps_text;
   DaemonConfig cfg;
   try {
     cfg = DaemonConfig::load(config_path);
@@ -232,69 +204,19 @@ int run(int argc, char** argv) {
                privileges.memory_locked ? "yes" : "no", rt::alloc_guard::installed() ? "installed" : "absent");
   notifier.ready();
 
-  const std::int64_t start_ns = mono_now_ns();
-  const std::int64_t watchdog_period_ns = notifier.watchdog_interval_us() * 500;  // half the interval
-  std::int64_t next_watchdog = start_ns, next_stats = start_ns + static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
-  bool guard_armed = false;
-  LinkWatch links(static_cast<std::int64_t>(cfg.flight.mocap_lost_ms * 1e6), cfg.can.ahrs_timeout_ms);
-  MocapState link_mocap;
-  BusHealth link_bus;
-  std::vector<LinkEvent> link_events;
-  const timespec no_wait{0, 0};
-  std::int64_t next_tick = start_ns;
-  for (;;) {
-    // A fixed 10 Hz tick, then a non-blocking look for SIGINT/SIGTERM (a blocking sigtimedwait
-    // returned at once on an earlier test kernel, user-mode Linux, and made this loop spin).
-    next_tick += 100'000'000;
-    const timespec until{static_cast<time_t>(next_tick / 1'000'000'000), static_cast<long>(next_tick % 1'000'000'000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {
-    }
-    siginfo_t info;
-    const int sig = sigtimedwait(&signals, &info, &no_wait);
-    if (sig == SIGINT || sig == SIGTERM) {
-      spdlog::info("signal {}: stopping (explicit stop commands first)", sig == SIGINT ? "SIGINT" : "SIGTERM");
-      break;
-    }
-    const std::int64_t now = mono_now_ns();
-    SupervisorState s;
-    bool stalled = false;
-    for (rt::ThreadMonitor* m : watched) {
-      s.faults |= m->check();
-      stalled = stalled || m->has(rt::Fault::kStalled);
-      s.deadline_misses += m->snapshot().missed_deadlines;
-    }
-    supervisor.write(s);
-    // Links to the vehicle as they come and go (also while DISARMED, when no failsafe speaks).
-    (void)mocap.read(link_mocap);
-    (void)bus.read(link_bus);
-    link_events.clear();
-    links.update(now, link_mocap, link_bus, link_events);
-    for (const LinkEvent& e : link_events) {
-      if (e.warning) {
-        spdlog::warn("{}", e.text);
-      } else {
-        spdlog::info("{}", e.text);
-      }
-    }
-    if (stage_writer) (void)stage_writer->drain(*stage_queue, receipt_queue.get());
-    // After a settling second every RT loop must run without touching the heap.
-    if (!guard_armed && now - start_ns > 1'000'000'000) {
-      rt::alloc_guard::arm();
-      guard_armed = true;
-    }
-    if (watchdog_period_ns > 0 && now >= next_watchdog && !stalled) {
-      notifier.watchdog();  // withheld while a thread is stalled: systemd restarts us
-      next_watchdog = now + watchdog_period_ns;
-    }
-    if (now >= next_stats) {
-      next_stats = now + static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
-      for (const rt::ThreadMonitor* m : monitors) spdlog::info("{}", m->format());
-      const auto lat = can_if.latency().summary();
-      spdlog::info("mocap->CAN latency p50/p99/max = {}/{}/{} us over {} commands; alloc violations {}",
-                   lat.p50_ns / 1000, lat.p99_ns / 1000, lat.max_ns / 1000, lat.count,
-                   rt::alloc_guard::counters().violations);
-    }
-  }
+  // The supervisor (this thread) until SIGINT/SIGTERM.
+  rt::MonitorBoard board;
+  for (rt::ThreadMonitor* m : watched) (void)board.add(*m);
+  SupervisorConfig supervisor_cfg;
+  supervisor_cfg.watchdog_period_ns = notifier.watchdog_interval_us() * 500;  // half the interval
+  supervisor_cfg.stats_period_ns = static_cast<std::int64_t>(cfg.telemetry.stats_log_period_s * 1e9);
+  supervisor_cfg.mocap_lost_ns = static_cast<std::int64_t>(cfg.flight.mocap_lost_ms * 1e6);
+  supervisor_cfg.ahrs_timeout_ms = cfg.can.ahrs_timeout_ms;
+  Supervisor supervisor_loop(supervisor_cfg,
+                             {board, mocap, bus, supervisor, notifier, &can_if.latency(), stage_writer.get(),
+                              stage_queue.get(), receipt_queue.get()},
+                             mono_now_ns());
+  (void)supervisor_loop.run(signals);
 
   notifier.stopping();
   command_io.set_shutdown();  // the CAN thread sends explicit stops from now on
@@ -319,24 +241,29 @@ int run(int argc, char** argv) {
   (void)reference.read(last);
   if (!cfg.stats_file.empty()) {
     // What the boundaries refused over the run (the CAN thread is joined: its node is ours now).
+    RunStats rs;
+    for (const rt::ThreadMonitor* m : monitors) rs.threads.push_back(ThreadRunStats::of(*m));
+    rs.mocap_to_can_latency = can_if.latency().summary();
+    rs.mission = mm;
+    rs.final_state = last.state;
+    rs.alloc_guard_installed = rt::alloc_guard::installed();
+    rs.alloc_violations = rt::alloc_guard::counters().violations;
     const auto& mc = mocap_reader.processor().counters();
+    rs.mocap = {mc.received.load(),       mc.accepted.load(),
+                mc.rejected_nan.load(),   mc.rejected_jump.load(),
+                mc.rejected_stale.load(), mc.rejected_out_of_order.load(),
+                mc.rejected_future.load()};
     const dronecan::RxStats& rx = node.rx_stats();
-    const std::uint32_t foreign = rx.of(dronecan::RxStatus::not_extended) + rx.of(dronecan::RxStatus::service_frame) +
-                                  rx.of(dronecan::RxStatus::unknown_type);
-    const std::string inputs =
-        "  \"mocap\": {\"received\": " + std::to_string(mc.received.load()) +
-        ", \"accepted\": " + std::to_string(mc.accepted.load()) +
-        ", \"rejected_nan\": " + std::to_string(mc.rejected_nan.load()) +
-        ", \"rejected_jump\": " + std::to_string(mc.rejected_jump.load()) +
-        ", \"rejected_stale\": " + std::to_string(mc.rejected_stale.load()) +
-        ", \"rejected_out_of_order\": " + std::to_string(mc.rejected_out_of_order.load()) +
-        ", \"rejected_future\": " + std::to_string(mc.rejected_future.load()) + "},\n" +
-        "  \"can\": {\"rx_malformed\": " + std::to_string(rx.malformed()) + ", \"rx_foreign\": " +
-        std::to_string(foreign) + ", \"rx_incomplete\": " + std::to_string(rx.incomplete) + "},\n";
-    const std::string with_ahrs =
-        inputs + "  \"ahrs_late_events\": " + std::to_string(last.ahrs_late_events) + ",\n" +
-        "  \"deadline_bursts\": " + std::to_string(last.deadline_bursts) + ",\n";
-    write_stats(cfg.stats_file, monitors, can_if, mm, last.state, with_ahrs, mono_now_ns() - start_ns);
+    rs.can.rx_malformed = rx.malformed();
+    rs.can.rx_foreign = rx.of(dronecan::RxStatus::not_extended) + rx.of(dronecan::RxStatus::service_frame) +
+                        rx.of(dronecan::RxStatus::unknown_type);
+    rs.can.rx_incomplete = rx.incomplete;
+    rs.ahrs_late_events = last.ahrs_late_events;
+    rs.deadline_bursts = last.deadline_bursts;
+    rs.commands_sent = can_if.commands_sent();
+    rs.stop_commands_sent = can_if.stops_sent();
+    rs.run_s = static_cast<double>(mono_now_ns() - supervisor_loop.start_ns()) * 1e-9;
+    (void)write_run_stats(cfg.stats_file, rs);
   }
   spdlog::info("stopped in state {}; {} stop commands sent", flight::to_string(last.state), can_if.stops_sent());
   return 0;

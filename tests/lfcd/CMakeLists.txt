@@ -2,6 +2,10 @@ lfc_test(test_lfcd_config SOURCES test_config.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_sd_notify SOURCES test_sd_notify.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_bus_freshness SOURCES test_bus_freshness.cpp LIBS lfc::lfcd_core)
 lfc_test(test_lfcd_link_watch SOURCES test_link_watch.cpp LIBS lfc::lfcd_core)
+# The 10 Hz supervisor's decisions and the run's statistics document (no thread, no DDS).
+if(TARGET lfc::lfcd)
+  lfc_test(test_lfcd_supervisor SOURCES test_supervisor.cpp LIBS lfc::lfcd)
+endif()
 
 # systemd units and networkd files: `systemd-analyze verify` on the service (ExecStart pointed
 # at a real executable), and every networkd Section.Key checked against systemd-networkd's table.
