@@ -4,6 +4,7 @@
 // of scripts/plot-scenario. Exit codes: 0 ran (even with a collision: read summary.json),
 // 2 bad command line or scenario, 3 output could not be written.
 
+#include "lfc/common/cli.hpp"
 #include "lfc/scenario/runner.hpp"
 #include "lfc/scenario/scenario.hpp"
 
@@ -70,22 +71,27 @@ int run_plots(const std::string& dir) {
 int main(int argc, char** argv) {
   std::string scenario_path;
   std::string out_dir;
-  bool plots = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (a == "--no-plots") {
-      plots = false;
-    } else if (a == "--scenario" || a == "--out") {
-      if (i + 1 >= argc) return usage_error("option " + a + " needs a value");
-      (a == "--scenario" ? scenario_path : out_dir) = argv[++i];
-    } else {
-      return usage_error("unknown argument '" + a + "'");
-    }
+  bool no_plots = false;
+  CLI::App app("runs one scenario offline", "lfc-scenario");
+  lfc::cli::configure(app);
+  app.add_option("--scenario", scenario_path);
+  app.add_option("--out", out_dir);
+  app.add_flag("--no-plots", no_plots);
+  const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.help) {
+    std::cout << kUsage;
+    return 0;
   }
+  if (parsed.error) {
+    if (parsed.error->kind == lfc::cli::ArgError::Kind::kMissingValue) {
+      return usage_error("option " + parsed.error->argument + " needs a value");
+    }
+    return usage_error(parsed.error->message);
+  }
+  if (const std::vector<std::string> extra = lfc::cli::unknown(app); !extra.empty()) {
+    return usage_error("unknown argument '" + extra.front() + "'");
+  }
+  const bool plots = !no_plots;
   if (scenario_path.empty()) return usage_error("missing --scenario FILE.yaml");
   if (out_dir.empty()) return usage_error("missing --out DIR");
 

@@ -1,5 +1,6 @@
 #include "lfc/scenario/runner.hpp"
 
+#include "lfc/common/json.hpp"
 #include "lfc/model/mixer.hpp"
 
 #include <algorithm>
@@ -28,13 +29,6 @@ double thread_cpu_s() {
   timespec ts{};
   ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
 }
 
 }  // namespace
@@ -175,37 +169,30 @@ Summary Runner::run(std::ostream* csv) {
 }
 
 std::string to_json(const Summary& s, bool include_timing) {
-  std::string j = "{\n";
-  auto kv = [&j](const std::string& k, const std::string& v) { j += "  \"" + k + "\": " + v + ",\n"; };
-  kv("name", "\"" + s.name + "\"");
-  kv("duration_s", num(s.duration_s));
-  kv("body_radius_m", num(s.body_radius_m));
-  kv("min_clearance_m", num(s.min_clearance_m));
-  kv("collision", s.collision ? "true" : "false");
-  kv("max_deviation_m", num(s.max_deviation_m));
-  kv("rms_tracking_error_m", num(s.rms_tracking_error_m));
-  kv("final_error_m", num(s.final_error_m));
-  kv("zone_exit_time_s", num(s.zone_exit_time_s));
-  kv("recovery_time_s", num(s.recovery_time_s));
-  kv("recovered", s.recovered ? "true" : "false");
-  kv("max_tilt_deg", num(s.max_tilt_deg));
-  kv("motor_saturation_fraction", num(s.motor_saturation_fraction));
-  kv("rejected_steps", std::to_string(s.rejected_steps));
-  kv("finite", s.finite ? "true" : "false");
-  std::string obs = "[";
-  for (std::size_t m = 0; m < s.obstacles.size(); ++m) {
-    const auto& o = s.obstacles[m];
-    obs += std::string(m ? ", " : "") + "{\"min_clearance_m\": " + num(o.min_clearance_m) +
-           ", \"time_of_min_s\": " + num(o.time_of_min_s) + "}";
+  using json::number;
+  json::Json j = {{"name", s.name},
+                  {"duration_s", number(s.duration_s)},
+                  {"body_radius_m", number(s.body_radius_m)},
+                  {"min_clearance_m", number(s.min_clearance_m)},
+                  {"collision", s.collision},
+                  {"max_deviation_m", number(s.max_deviation_m)},
+                  {"rms_tracking_error_m", number(s.rms_tracking_error_m)},
+                  {"final_error_m", number(s.final_error_m)},
+                  {"zone_exit_time_s", number(s.zone_exit_time_s)},
+                  {"recovery_time_s", number(s.recovery_time_s)},
+                  {"recovered", s.recovered},
+                  {"max_tilt_deg", number(s.max_tilt_deg)},
+                  {"motor_saturation_fraction", number(s.motor_saturation_fraction)},
+                  {"rejected_steps", s.rejected_steps},
+                  {"finite", s.finite}};
+  json::Json obstacles = json::Json::array();
+  for (const auto& o : s.obstacles) {
+    json::Json one = {{"min_clearance_m", number(o.min_clearance_m)}, {"time_of_min_s", number(o.time_of_min_s)}};
+    obstacles.push_back(std::move(one));
   }
-  obs += "]";
-  if (include_timing) {
-    kv("obstacles", obs);
-    j += "  \"realtime_factor\": " + num(s.realtime_factor) + "\n}\n";
-  } else {
-    j += "  \"obstacles\": " + obs + "\n}\n";
-  }
-  return j;
+  j["obstacles"] = std::move(obstacles);
+  if (include_timing) j["realtime_factor"] = number(s.realtime_factor);
+  return json::dump(j, 2);
 }
 
 std::string obstacles_csv(const Summary& s) {

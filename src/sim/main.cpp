@@ -4,12 +4,14 @@
 // nodes on SocketCAN (SimBus), the mocap system on DDS (PoseStamped at mocap.rate_hz with
 // latency, noise and dropouts; the scenario's obstacles as an ObstacleArray), fault injection
 // from the config and from stdin (one command per line, see sim/config.hpp), and the truth:
-// DIR/sim_trajectory.csv and DIR/sim_summary.json written as it runs / at exit.
+// DIR/sim_trajectory.csv and DIR/sim_summary.json (pretty JSON) written as it runs / at exit.
 //
 // It runs at SCHED_OTHER on purpose: on a one-CPU machine the daemon's RT threads must win.
 // Exit: SIGINT/SIGTERM (status 0), bad config (2), start-up failure (1).
 
+#include "lfc/common/cli.hpp"
 #include "lfc/common/clock.hpp"
+#include "lfc/common/json.hpp"
 #include "lfc/dds/conversions.hpp"
 #include "lfc/dds/entities.hpp"
 #include "lfc/guidance/obstacle.hpp"
@@ -111,21 +113,26 @@ struct PendingPose {
 int run(int argc, char** argv) {
   std::string config_path = "config/sim.yaml";
   std::string out_dir = "sim-out";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) {
-      config_path = argv[++i];
-    } else if (a == "--out" && i + 1 < argc) {
-      out_dir = argv[++i];
-    } else if (a == "-h" || a == "--help") {
-      std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR]\n"
-                  "stdin commands: mocap_dropout [s] | mocap_latency <ms> [s] | mocap_nan [s] | mocap_jump <m> [s]\n"
-                  "                silent_node <id> [s] | failed_esc <index> [s] | clear\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "lfc-sim: unknown argument '%s' (usage: lfc-sim [--config FILE] [--out DIR])\n", a.c_str());
-      return 2;
-    }
+  CLI::App app("the simulated vehicle and mocap system", "lfc-sim");
+  lfc::cli::configure(app);
+  app.add_option("--config", config_path);
+  app.add_option("--out", out_dir);
+  const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.help) {
+    std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR]\n"
+                "stdin commands: mocap_dropout [s] | mocap_latency <ms> [s] | mocap_nan [s] | mocap_jump <m> [s]\n"
+                "                silent_node <id> [s] | failed_esc <index> [s] | clear\n");
+    return 0;
+  }
+  const std::vector<std::string> extra = lfc::cli::unknown(app);
+  if (parsed.error || !extra.empty()) {
+    // An option without its value is an unknown argument, as it always was here.
+    const std::string what = !parsed.error ? "unknown argument '" + extra.front() + "'"
+                             : parsed.error->kind == lfc::cli::ArgError::Kind::kMissingValue
+                                 ? "unknown argument '" + parsed.error->argument + "'"
+                                 : parsed.error->message;
+    std::fprintf(stderr, "lfc-sim: %s (usage: lfc-sim [--config FILE] [--out DIR])\n", what.c_str());
+    return 2;
   }
   lfc::sim::SimConfig cfg;
   try {
@@ -322,20 +329,23 @@ int run(int argc, char** argv) {
   traj.flush();
   const double body_radius = cfg.scenario.vehicle.body_radius_m;
   const bool landed = vehicle.ever_airborne() && vehicle.on_ground();
+  const lfc::json::Json summary = {
+      {"min_clearance_m", lfc::json::number(std::isfinite(min_clearance_m) ? min_clearance_m : -1.0)},
+      {"body_radius_m", lfc::json::number(body_radius)},
+      {"collision", min_clearance_m < body_radius},
+      {"airborne", vehicle.ever_airborne()},
+      {"landed", landed},
+      {"motors_stopped", vehicle.motors_stopped()},
+      {"last_touchdown_speed_mps", lfc::json::number(vehicle.last_touchdown_speed_mps())},
+      {"max_touchdown_speed_mps", lfc::json::number(vehicle.max_touchdown_speed_mps())},
+      {"mocap_published", published},
+      {"mocap_dropped", dropped},
+      {"can_rx_attitude_setpoints", bus.stats().rx_attitude_setpoints},
+      {"can_rx_raw_commands", bus.stats().rx_raw_commands},
+      {"can_rx_malformed", bus.rx_stats().malformed()},
+      {"can_tx_failures", bus.stats().tx_failures}};
   std::ofstream js(out_dir + "/sim_summary.json");
-  js << "{\n  \"min_clearance_m\": " << (std::isfinite(min_clearance_m) ? min_clearance_m : -1.0)
-     << ",\n  \"body_radius_m\": " << body_radius
-     << ",\n  \"collision\": " << (min_clearance_m < body_radius ? "true" : "false")
-     << ",\n  \"airborne\": " << (vehicle.ever_airborne() ? "true" : "false")
-     << ",\n  \"landed\": " << (landed ? "true" : "false")
-     << ",\n  \"motors_stopped\": " << (vehicle.motors_stopped() ? "true" : "false")
-     << ",\n  \"last_touchdown_speed_mps\": " << vehicle.last_touchdown_speed_mps()
-     << ",\n  \"max_touchdown_speed_mps\": " << vehicle.max_touchdown_speed_mps()
-     << ",\n  \"mocap_published\": " << published << ",\n  \"mocap_dropped\": " << dropped
-     << ",\n  \"can_rx_attitude_setpoints\": " << bus.stats().rx_attitude_setpoints
-     << ",\n  \"can_rx_raw_commands\": " << bus.stats().rx_raw_commands
-     << ",\n  \"can_rx_malformed\": " << bus.rx_stats().malformed()
-     << ",\n  \"can_tx_failures\": " << bus.stats().tx_failures << "\n}\n";
+  js << lfc::json::dump(summary, 2);
   std::fprintf(stderr, "lfc-sim: stopped; landed=%d touchdown=%.2f m/s min_clearance=%.3f m\n", landed ? 1 : 0,
                vehicle.last_touchdown_speed_mps(), min_clearance_m);
   return 0;
