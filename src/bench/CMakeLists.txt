@@ -10,6 +10,7 @@ add_library(lfc_bench_core STATIC
 )
 add_library(lfc::bench_core ALIAS lfc_bench_core)
 target_include_directories(lfc_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lfc_bench_core PUBLIC lfc::common)  # json.hpp, cli.hpp
 lfc_target_warnings(lfc_bench_core)
 
 if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can)

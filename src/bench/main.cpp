@@ -21,6 +21,7 @@
 #include "report.hpp"
 #include "wakeup.hpp"
 
+#include "lfc/common/cli.hpp"
 #include "lfc/common/clock.hpp"
 #include "lfc/common/config.hpp"
 #include "lfc/dds/config.hpp"
@@ -99,70 +100,78 @@ double parse_number(const std::string& flag, const std::string& text, double lo,
   return v;
 }
 
-Options parse_options(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--duration-s") {
-      o.duration_s = parse_number(a, value(), 3, 86400);
-    } else if (a == "--slice-ms") {
-      o.slice_ms = static_cast<std::int64_t>(parse_number(a, value(), 200, 10000));
-    } else if (a == "--load") {
-      o.load = true;
-    } else if (a == "--json") {
-      o.json_file = value();
-    } else if (a == "--config") {
-      o.config_file = value();
-    } else if (a == "--domain") {
-      o.domain = static_cast<int>(parse_number(a, value(), 0, 232));
-    } else if (a == "--daemon") {
-      o.daemon = value();
-    } else if (a == "--daemon-config") {
-      o.daemon_config = value();
-    } else if (a == "--can-backend") {
-      o.can_backend = value();
-      if (o.can_backend != "auto" && o.can_backend != "socketcan" && o.can_backend != "memory") {
-        throw UsageError("--can-backend: '" + o.can_backend + "' is not one of auto, socketcan, memory");
-      }
-      o.can_backend_given = true;
-    } else if (a == "--can-period-us") {
-      o.can_period_us = static_cast<std::int64_t>(parse_number(a, value(), 100, 100000));
-    } else {
-      throw UsageError("unknown argument '" + a + "'");
-    }
+/// Throws UsageError worded as this program always worded it (`context` "publish" or "").
+void check_parsed(const cli::Parsed& p, const CLI::App& app, const std::string& context) {
+  const std::string lead = context.empty() ? "" : context + " ";
+  if (p.error) {
+    if (p.error->kind == cli::ArgError::Kind::kMissingValue) throw UsageError(lead + p.error->argument + ": missing value");
+    throw UsageError(lead + p.error->message);
   }
+  if (const std::vector<std::string> extra = cli::unknown(app); !extra.empty()) {
+    throw UsageError((context.empty() ? "" : context + ": ") + "unknown argument '" + extra.front() + "'");
+  }
+}
+
+/// What the command line asks for: a run (Options), the hop's publisher process (`lfc-bench
+/// publish ...`, which the run starts itself) or the usage.
+struct CommandLine {
+  bool help = false;
+  bool publish = false;
+  Options options;
+  PublisherArgs publisher;
+};
+
+CommandLine parse_command_line(int argc, char** argv) {
+  CommandLine line;
+  Options& o = line.options;
+  PublisherArgs& p = line.publisher;
+  std::string duration, slice, domain, can_period;
+  CLI::App app("the latency benchmark", "lfc-bench");
+  cli::configure(app);
+  CLI::Option* duration_opt = app.add_option("--duration-s", duration);
+  CLI::Option* slice_opt = app.add_option("--slice-ms", slice);
+  app.add_flag("--load", o.load);
+  app.add_option("--json", o.json_file);
+  app.add_option("--config", o.config_file);
+  CLI::Option* domain_opt = app.add_option("--domain", domain);
+  app.add_option("--daemon", o.daemon);
+  app.add_option("--daemon-config", o.daemon_config);
+  CLI::Option* backend_opt = app.add_option("--can-backend", o.can_backend);
+  CLI::Option* period_opt = app.add_option("--can-period-us", can_period);
+  std::string pub_domain, pub_rate, pub_log_stamps;
+  CLI::App* publish = app.add_subcommand("publish", "the DDS hop's publisher process");
+  publish->set_help_flag();  // every argument of publish takes a value
+  CLI::Option* pub_domain_opt = publish->add_option("--domain", pub_domain);
+  publish->add_option("--qos-file", p.qos_file);
+  publish->add_option("--topic", p.topic);
+  CLI::Option* pub_rate_opt = publish->add_option("--rate-hz", pub_rate);
+  publish->add_option("--log-stamps", pub_log_stamps);
+  const cli::Parsed parsed = cli::parse(app, argc, argv);
+  line.help = parsed.help;
+  if (line.help) return line;
+  line.publish = publish->parsed();
+  check_parsed(parsed, app, line.publish ? "publish" : "");
+  if (line.publish) {
+    if (pub_domain_opt->count() > 0) p.domain_id = static_cast<int>(parse_number("--domain", pub_domain, 0, 232));
+    if (pub_rate_opt->count() > 0) p.rate_hz = parse_number("--rate-hz", pub_rate, 1, 10000);
+    p.log_stamps = pub_log_stamps == "1";
+    if (p.qos_file.empty() || p.topic.empty()) throw UsageError("publish: --qos-file and --topic are required");
+    return line;
+  }
+  if (duration_opt->count() > 0) o.duration_s = parse_number("--duration-s", duration, 3, 86400);
+  if (slice_opt->count() > 0) o.slice_ms = static_cast<std::int64_t>(parse_number("--slice-ms", slice, 200, 10000));
+  if (domain_opt->count() > 0) o.domain = static_cast<int>(parse_number("--domain", domain, 0, 232));
+  if (backend_opt->count() > 0) {
+    if (o.can_backend != "auto" && o.can_backend != "socketcan" && o.can_backend != "memory") {
+      throw UsageError("--can-backend: '" + o.can_backend + "' is not one of auto, socketcan, memory");
+    }
+    o.can_backend_given = true;
+  }
+  if (period_opt->count() > 0) o.can_period_us = static_cast<std::int64_t>(parse_number("--can-period-us", can_period, 100, 100000));
   if (!o.daemon_config.empty() && o.daemon.empty()) throw UsageError("--daemon-config needs --daemon");
   if (o.can_backend_given && o.daemon.empty()) throw UsageError("--can-backend needs --daemon");
   if (o.daemon_config.empty()) o.daemon_config = o.config_file;
-  return o;
-}
-
-PublisherArgs parse_publisher(int argc, char** argv) {
-  PublisherArgs p;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) throw UsageError("publish " + a + ": missing value");
-    const std::string v = argv[++i];
-    if (a == "--domain") {
-      p.domain_id = static_cast<int>(parse_number(a, v, 0, 232));
-    } else if (a == "--qos-file") {
-      p.qos_file = v;
-    } else if (a == "--topic") {
-      p.topic = v;
-    } else if (a == "--rate-hz") {
-      p.rate_hz = parse_number(a, v, 1, 10000);
-    } else if (a == "--log-stamps") {
-      p.log_stamps = v == "1";
-    } else {
-      throw UsageError("publish: unknown argument '" + a + "'");
-    }
-  }
-  if (p.qos_file.empty() || p.topic.empty()) throw UsageError("publish: --qos-file and --topic are required");
-  return p;
+  return line;
 }
 
 std::string self_exe() {
@@ -354,12 +363,13 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   using namespace lfc::bench;
   try {
-    if (argc >= 2 && std::string(argv[1]) == "publish") return run_publisher(parse_publisher(argc, argv));
-    if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    const CommandLine line = parse_command_line(argc, argv);
+    if (line.help) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-    return run(parse_options(argc, argv));
+    if (line.publish) return run_publisher(line.publisher);
+    return run(line.options);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lfc-bench: %s\n%s", e.what(), kUsage);
     return 2;

@@ -1,7 +1,10 @@
 #include "report.hpp"
 
+#include "lfc/common/json.hpp"
+
 #include <cstdio>
 #include <sstream>
+#include <type_traits>
 
 namespace lfc::bench {
 
@@ -12,33 +15,27 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
+
+using json::Json;
+
+/// A figure that may not have been measured: null then.
 template <class T>
-std::string opt(const std::optional<T>& v) {
-  if (!v) return "null";
+Json opt(const std::optional<T>& v) {
+  if (!v) return nullptr;
   if constexpr (std::is_same_v<T, bool>) {
-    return *v ? "true" : "false";
+    return *v;
   } else {
-    return num(static_cast<double>(*v));
+    return json::number(static_cast<double>(*v));
   }
 }
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += ' ';
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-std::string json_percentiles(const Percentiles& p) {
-  std::ostringstream o;
-  o << "{\"count\": " << p.count << ", \"overflows\": " << p.overflows << ", \"p50_us\": " << num(p.p50_us)
-    << ", \"p99_us\": " << num(p.p99_us) << ", \"p999_us\": " << num(p.p999_us) << ", \"max_us\": " << num(p.max_us)
-    << ", \"mean_us\": " << num(p.mean_us) << "}";
-  return o.str();
+Json json_percentiles(const Percentiles& p) {
+  return {{"count", p.count},
+          {"overflows", p.overflows},
+          {"p50_us", json::number(p.p50_us)},
+          {"p99_us", json::number(p.p99_us)},
+          {"p999_us", json::number(p.p999_us)},
+          {"max_us", json::number(p.max_us)},
+          {"mean_us", json::number(p.mean_us)}};
 }
 std::optional<double> ratio(double num_v, double den_v) {
   if (den_v <= 0.0) return std::nullopt;
@@ -114,43 +111,51 @@ std::string format_table(const Results& r) {
 }
 
 std::string format_json(const Results& r) {
-  std::ostringstream o;
-  o << "{\n  \"tool\": \"lfc-bench\",\n";
-  o << "  \"machine\": {\"cpus\": " << r.cpus << ", \"kernel\": " << quoted(r.kernel)
-    << ", \"load\": " << (r.load ? "true" : "false") << ", \"duration_s\": " << num(r.duration_s)
-    << ", \"slice_ms\": " << r.slice_ms << ", \"rounds\": " << r.rounds << ", \"slices_per_round\": " << r.slices_per_round << ", \"can_backend\": " << quoted(r.can_backend)
-    << ", \"can_backend_note\": " << quoted(r.can_backend_note)
-    << "},\n";
-  o << "  \"stages\": {\n    \"dds_hop\": " << json_percentiles(r.dds_hop) << ",\n    \"e2e\": "
-    << (r.e2e ? json_percentiles(*r.e2e) : "null") << ",\n    \"e2e_stages\": {";
-  for (std::size_t i = 0; i < r.e2e_stages.size(); ++i) {
-    o << (i ? ", " : "") << quoted(r.e2e_stages[i].first) << ": " << json_percentiles(r.e2e_stages[i].second);
+  Json doc = {{"tool", "lfc-bench"}};
+  doc["machine"] = {{"cpus", r.cpus},
+                    {"kernel", r.kernel},
+                    {"load", r.load},
+                    {"duration_s", json::number(r.duration_s)},
+                    {"slice_ms", r.slice_ms},
+                    {"rounds", r.rounds},
+                    {"slices_per_round", r.slices_per_round},
+                    {"can_backend", r.can_backend},
+                    {"can_backend_note", r.can_backend_note}};
+  Json e2e_stages = Json::object();
+  for (const auto& [name, p] : r.e2e_stages) e2e_stages[name] = json_percentiles(p);
+  doc["stages"] = {{"dds_hop", json_percentiles(r.dds_hop)},
+                   {"e2e", r.e2e ? json_percentiles(*r.e2e) : Json(nullptr)},
+                   {"e2e_stages", std::move(e2e_stages)}};
+  doc["dds_received"] = r.dds_received;
+  Json loops = Json::array();
+  Json loop_ratios = Json::object();
+  for (const LoopResult& l : r.loops) {
+    Json one = {{"name", l.name},
+                {"priority", l.priority},
+                {"interval_us", l.interval_us},
+                {"got_fifo", l.got_fifo},
+                {"wakeup", json_percentiles(l.wakeup)},
+                {"cyclictest", json_percentiles(l.cyclictest)},
+                {"ratio_p99", opt(loop_ratio(l))}};
+    loops.push_back(std::move(one));
+    loop_ratios[l.name] = opt(loop_ratio(l));
   }
-  o << "}\n  },\n  \"dds_received\": " << r.dds_received << ",\n  \"loops\": [\n";
-  for (std::size_t i = 0; i < r.loops.size(); ++i) {
-    const LoopResult& l = r.loops[i];
-    o << "    {\"name\": " << quoted(l.name) << ", \"priority\": " << l.priority << ", \"interval_us\": " << l.interval_us
-      << ", \"got_fifo\": " << (l.got_fifo ? "true" : "false") << ", \"wakeup\": " << json_percentiles(l.wakeup)
-      << ", \"cyclictest\": " << json_percentiles(l.cyclictest) << ", \"ratio_p99\": " << opt(loop_ratio(l)) << "}"
-      << (i + 1 < r.loops.size() ? "," : "") << "\n";
+  doc["loops"] = std::move(loops);
+  doc["ratios"] = {{"e2e_p99_over_dds_p99", opt(e2e_ratio(r))}, {"wakeup_p99_over_cyclictest_p99", std::move(loop_ratios)}};
+  doc["daemon"] = {{"ran", r.daemon_ran},
+                   {"note", r.daemon_note},
+                   {"cpu_percent_of_one_core", opt(r.daemon_cpu_percent)},
+                   {"rss_mib", opt(r.daemon_rss_mib)},
+                   {"peak_rss_mib", opt(r.daemon_peak_rss_mib)},
+                   {"alloc_violations", opt(r.daemon_alloc_violations)}};
+  doc["bench_rt_alloc_violations"] = r.bench_rt_alloc_violations;
+  Json goals = Json::array();
+  for (const Goal& g : r.goals) {
+    Json one = {{"name", g.name}, {"limit", g.limit}, {"value", opt(g.value)}, {"pass", opt(g.pass)}};
+    goals.push_back(std::move(one));
   }
-  o << "  ],\n  \"ratios\": {\"e2e_p99_over_dds_p99\": " << opt(e2e_ratio(r))
-    << ", \"wakeup_p99_over_cyclictest_p99\": {";
-  for (std::size_t i = 0; i < r.loops.size(); ++i) {
-    o << (i ? ", " : "") << quoted(r.loops[i].name) << ": " << opt(loop_ratio(r.loops[i]));
-  }
-  o << "}},\n  \"daemon\": {\"ran\": " << (r.daemon_ran ? "true" : "false") << ", \"note\": " << quoted(r.daemon_note)
-    << ", \"cpu_percent_of_one_core\": " << opt(r.daemon_cpu_percent) << ", \"rss_mib\": " << opt(r.daemon_rss_mib)
-    << ", \"peak_rss_mib\": " << opt(r.daemon_peak_rss_mib)
-    << ", \"alloc_violations\": " << opt(r.daemon_alloc_violations) << "},\n";
-  o << "  \"bench_rt_alloc_violations\": " << r.bench_rt_alloc_violations << ",\n  \"goals\": [\n";
-  for (std::size_t i = 0; i < r.goals.size(); ++i) {
-    const Goal& g = r.goals[i];
-    o << "    {\"name\": " << quoted(g.name) << ", \"limit\": " << quoted(g.limit) << ", \"value\": " << opt(g.value)
-      << ", \"pass\": " << opt(g.pass) << "}" << (i + 1 < r.goals.size() ? "," : "") << "\n";
-  }
-  o << "  ]\n}\n";
-  return o.str();
+  doc["goals"] = std::move(goals);
+  return json::dump(doc, 2);
 }
 
 }  // namespace lfc::bench

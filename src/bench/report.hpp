@@ -1,6 +1,7 @@
 #pragma once
 // The benchmark's results, the table printed at the end and the JSON file (--json).
-// JSON layout (every key is always present; a figure that was not measured is null):
+// JSON layout (pretty-printed through lfc::json; every key is always present; a figure that was
+// not measured, or is not finite, is null):
 //   { "tool", "machine": {cpus, kernel, load, duration_s, slice_ms, rounds, slices_per_round,
 //                  can_backend ("socketcan" | "memory" | "none"), can_backend_note},
 //     "stages": { "dds_hop": P, "e2e": P, "e2e_stages": {name: P, ...} (stages.hpp's

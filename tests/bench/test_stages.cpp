@@ -5,6 +5,7 @@
 #include "stages.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -133,10 +134,11 @@ TEST(Stages, JsonCarriesEveryE2eStageWhenStageBRan) {
   r.can_backend = "memory";
   evaluate_goals(r);
   const std::string js = format_json(r);
+  // The file is pretty-printed, one key per line: each stage's object is compared as parsed.
+  const nlohmann::ordered_json doc = nlohmann::ordered_json::parse(js);
   for (const char* name : kStageNames) {
-    EXPECT_NE(js.find("\"" + std::string(name) + "\": {\"count\": 0, \"overflows\": 0, \"p50_us\": 0, \"p99_us\": 0, "
-                      "\"p999_us\": 0, \"max_us\": 0, \"mean_us\": 0}"),
-              std::string::npos)
+    EXPECT_EQ(doc["stages"]["e2e_stages"][name].dump(),
+              R"({"count":0,"overflows":0,"p50_us":0,"p99_us":0,"p999_us":0,"max_us":0,"mean_us":0})")
         << name;
   }
   EXPECT_NE(js.find("\"can_backend\": \"memory\""), std::string::npos);
