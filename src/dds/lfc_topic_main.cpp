@@ -4,6 +4,7 @@
 //
 // Exit codes: 0 ok; 1 command failed (rejected command, no samples); 2 usage or configuration
 // error; 3 DDS error (unknown topic, type mismatch, QoS incompatibility).
+#include "lfc/common/cli.hpp"
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/config.hpp"
 #include "lfc/dds/conversions.hpp"
@@ -85,22 +86,18 @@ const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos
 common: --config FILE reads the daemon YAML's dds: section (domain_id, qos_file, topic_prefix)
 )";
 
-/// Minimal argument scanner: positional words and --options with a fixed number of values.
+/// One (sub)command's words as CLI11 parsed them, read the way each command reads them:
+/// option() gives an option's values when it was given, pop_front() the next positional word,
+/// rest() what is left, refusing an --option that no command asked for (so `pub --pose` with
+/// --altitude is an unknown option, as before).
 class Args {
  public:
-  Args(int argc, char** argv) {
-    for (int i = 1; i < argc; ++i) words_.emplace_back(argv[i]);
-  }
-  explicit Args(std::vector<std::string> words) : words_(std::move(words)) {}
+  /// `app`: the (sub)command; `root`: the whole command line, for the arguments no one took.
+  Args(const CLI::App& root, const CLI::App& app, std::vector<std::string> words)
+      : root_(root), app_(app), words_(std::move(words)) {}
   std::optional<std::vector<std::string>> option(const std::string& name, std::size_t n) {
-    for (std::size_t i = 0; i < words_.size(); ++i) {
-      if (words_[i] != name) continue;
-      if (i + n >= words_.size()) throw UsageError(name + " needs " + std::to_string(n) + " value(s)");
-      std::vector<std::string> v(words_.begin() + static_cast<long>(i) + 1, words_.begin() + static_cast<long>(i + n) + 1);
-      words_.erase(words_.begin() + static_cast<long>(i), words_.begin() + static_cast<long>(i + n) + 1);
-      return v;
-    }
-    return std::nullopt;
+    asked_.insert(name);
+    return lfc::cli::values(app_, name, n);
   }
   bool flag(const std::string& name) { return option(name, 0).has_value(); }
   std::string text(const std::string& name, const std::string& fallback) {
@@ -129,27 +126,54 @@ class Args {
     std::snprintf(b, sizeof b, "%g", d);
     return b;
   }
-  /// Remaining words; an unknown --option is an error.
+  /// Remaining words; an unknown --option, or one this command did not ask for, is an error.
   std::vector<std::string> rest() const {
-    for (const auto& w : words_) {
+    std::vector<std::string> out = words_;
+    for (const auto& w : lfc::cli::unknown(root_)) {
       if (w.rfind("--", 0) == 0) throw UsageError("unknown option " + w);
+      out.push_back(w);
     }
-    return words_;
-  }
-  std::string pop_front(const char* what) {
-    for (std::size_t i = 0; i < words_.size(); ++i) {
-      if (words_[i].rfind("--", 0) != 0) {
-        std::string w = words_[i];
-        words_.erase(words_.begin() + static_cast<long>(i));
-        return w;
+    for (const CLI::Option* o : app_.get_options()) {
+      if (o->nonpositional() && o->count() > 0 && asked_.count(o->get_name()) == 0) {
+        throw UsageError("unknown option " + o->get_name());
       }
     }
-    throw UsageError(std::string("missing ") + what);
+    return out;
+  }
+  std::string pop_front(const char* what) {
+    if (words_.empty()) throw UsageError(std::string("missing ") + what);
+    std::string w = words_.front();
+    words_.erase(words_.begin());
+    return w;
   }
 
  private:
+  const CLI::App& root_;
+  const CLI::App& app_;
   std::vector<std::string> words_;
+  std::set<std::string> asked_;
 };
+
+/// The options of one command request (pub --command, and each line of a command session).
+void add_command_options(CLI::App& app) {
+  for (const char* name : {"--altitude", "--trajectory", "--speed", "--duration", "--request-id", "--ack-timeout"}) {
+    app.add_option(name);
+  }
+  app.add_option("--target")->type_size(3);
+}
+
+/// Throws UsageError for what CLI11 refused, worded as lfc-topic always worded it.
+void check_parsed(const lfc::cli::Parsed& p, const CLI::App& app) {
+  if (!p.error) return;
+  if (p.error->kind != lfc::cli::ArgError::Kind::kMissingValue) throw UsageError(p.error->message);
+  const std::string& name = p.error->argument;
+  const CLI::Option* o = app.get_option_no_throw(name);
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (o == nullptr) o = sub->get_option_no_throw(name);
+  }
+  const int n = o != nullptr ? o->get_items_expected_min() : 1;
+  throw UsageError(name + " needs " + std::to_string(n) + " value(s)");
+}
 
 struct Context {
   DdsConfig cfg = DdsConfig::defaults();
@@ -572,7 +596,14 @@ int cmd_command(Context& c, Args& a) {
     for (std::string w; in >> w;) words.push_back(w);
     if (words.empty() || words[0][0] == '#') continue;
     try {
-      Args la(std::move(words));
+      CLI::App line_app("one command of the session", "command");
+      lfc::cli::configure(line_app);
+      line_app.set_help_flag();
+      std::vector<std::string> line_words;
+      line_app.add_option("words", line_words);
+      add_command_options(line_app);
+      check_parsed(lfc::cli::parse(line_app, std::move(words)), line_app);
+      Args la(line_app, line_app, line_words);
       const std::string kind = la.pop_front("KIND");
       const CommandRequest r = parse_command_request(la, kind);
       const double ack_timeout = la.number("--ack-timeout", default_ack_timeout, 0, 3600);
@@ -752,11 +783,48 @@ int cmd_export(Args& a) {
 }
 
 int run(int argc, char** argv) {
-  Args a(argc, argv);
-  if (argc < 2 || a.flag("--help") || a.flag("-h")) {
-    std::fputs(kUsageText, argc < 2 ? stderr : stdout);
-    return argc < 2 ? kUsage : kOk;
+  if (argc < 2) {
+    std::fputs(kUsageText, stderr);
+    return kUsage;
   }
+  CLI::App app("inspect, publish to and record the lfc DDS topics", "lfc-topic");
+  lfc::cli::configure(app);
+  app.fallthrough();  // --config, --domain and --qos may come after the command too
+  app.require_subcommand(0, 1);
+  app.add_option("--config");
+  app.add_option("--domain");
+  app.add_option("--qos");
+  struct Sub {
+    CLI::App* app;
+    std::vector<std::string> words;
+  };
+  std::map<std::string, Sub> subs;
+  const auto sub = [&](const char* name, std::initializer_list<const char*> options) -> CLI::App& {
+    Sub& s = subs[name];
+    s.app = app.add_subcommand(name);
+    s.app->add_option("words", s.words);
+    for (const char* o : options) s.app->add_option(o);
+    return *s.app;
+  };
+  sub("list", {"--duration"});
+  sub("echo", {"--count", "--type", "--timeout"}).add_flag("--json");
+  sub("hz", {"--duration", "--window", "--type", "--timeout"});
+  CLI::App& pub = sub("pub", {"--command", "--yaw-deg", "--rate", "--count", "--frame-id", "--timeout", "--type",
+                              "--seed", "--wait-subscribers", "--qos-class"});
+  pub.add_option("--pose")->type_size(3);
+  pub.add_flag("--example");
+  add_command_options(pub);
+  sub("command", {"--timeout", "--ack-timeout"});
+  sub("record", {"--out", "--duration", "--count", "--discover"});
+  sub("export", {"--csv"});
+  sub("types", {});
+  const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.help) {
+    std::fputs(kUsageText, stdout);
+    return kOk;
+  }
+  check_parsed(parsed, app);
+  Args a(app, app, {});
   Context c;
   if (auto cfg = a.option("--config", 1)) {
     const auto root = lfc::config::Section::load_file((*cfg)[0]);
@@ -765,16 +833,22 @@ int run(int argc, char** argv) {
   }
   if (auto d = a.option("--domain", 1)) c.cfg.domain_id = static_cast<int>(Args::parse_number("--domain", (*d)[0], 0, 232));
   if (auto q = a.option("--qos", 1)) c.cfg.qos_file = (*q)[0];
-  const std::string cmd = a.pop_front("COMMAND");
-  if (cmd == "list") return cmd_list(c, a);
-  if (cmd == "echo") return cmd_echo(c, a);
-  if (cmd == "hz") return cmd_hz(c, a);
-  if (cmd == "pub") return cmd_pub(c, a);
-  if (cmd == "command") return cmd_command(c, a);
-  if (cmd == "record") return cmd_record(c, a);
-  if (cmd == "export") return cmd_export(a);
-  if (cmd == "types") return cmd_types();
-  throw UsageError("unknown command " + cmd);
+  // A word before the command is taken for the command, as it always was.
+  for (const auto& w : app.remaining(false)) {
+    if (w.rfind("--", 0) != 0) throw UsageError("unknown command " + w);
+  }
+  const auto ran = app.get_subcommands();
+  if (ran.empty()) throw UsageError("missing COMMAND");
+  const std::string cmd = ran.front()->get_name();
+  Args s(app, *ran.front(), subs.at(cmd).words);
+  if (cmd == "list") return cmd_list(c, s);
+  if (cmd == "echo") return cmd_echo(c, s);
+  if (cmd == "hz") return cmd_hz(c, s);
+  if (cmd == "pub") return cmd_pub(c, s);
+  if (cmd == "command") return cmd_command(c, s);
+  if (cmd == "record") return cmd_record(c, s);
+  if (cmd == "export") return cmd_export(s);
+  return cmd_types();
 }
 
 }  // namespace

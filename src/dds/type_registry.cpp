@@ -3,6 +3,7 @@
 // field's name is written down once.
 #include "lfc/dds/type_registry.hpp"
 
+#include "lfc/common/json.hpp"
 #include "lfc/dds/idl_text.hpp"
 
 #include "builtin_interfaces/msg/TimePubSubTypes.h"
@@ -164,11 +165,11 @@ struct Walker {
   void index(std::size_t) {}
 };
 
-// --- text (JSON / plain) ------------------------------------------------------------------------
+// --- text (plain; JSON through lfc::json) -------------------------------------------------------
 
-void append_number(std::string& out, double v, bool json) {
+void append_number(std::string& out, double v) {
   if (!std::isfinite(v)) {
-    out += json ? "null" : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
+    out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
     return;
   }
   char buf[32];
@@ -197,22 +198,16 @@ void append_quoted(std::string& out, std::string_view s) {
   out += '"';
 }
 
+/// TextStyle::Plain: `header: {stamp: {sec: 1, ...}}`, one line for humans (not JSON).
 struct TextWriter : Walker<TextWriter> {
-  explicit TextWriter(TextStyle s) : json(s == TextStyle::Json) {}
-  bool json;
   std::string out;
   std::vector<bool> first{true};
   void sep_and_key(std::string_view name) {
-    if (!first.back()) out += json ? "," : ", ";
+    if (!first.back()) out += ", ";
     first.back() = false;
     if (!name.empty()) {
-      if (json) {
-        append_quoted(out, name);
-        out += ':';
-      } else {
-        out.append(name);
-        out += ": ";
-      }
+      out.append(name);
+      out += ": ";
     }
   }
   void begin(std::string_view name) { open(name, '{'); }
@@ -239,7 +234,7 @@ struct TextWriter : Walker<TextWriter> {
     if constexpr (std::is_same_v<U, bool>) {
       out += x ? "true" : "false";
     } else if constexpr (std::is_floating_point_v<U>) {
-      append_number(out, static_cast<double>(x), json);
+      append_number(out, static_cast<double>(x));
     } else if constexpr (std::is_arithmetic_v<U>) {
       out += std::to_string(x);  // uint8 as a number, as ROS 2 tools print it
     } else if constexpr (std::is_same_v<U, std::string>) {
@@ -250,9 +245,61 @@ struct TextWriter : Walker<TextWriter> {
   }
 };
 
+/// TextStyle::Json: the message as an lfc::json document, keys exactly as the IDL fields. A
+/// float32 field is taken as the double it widens to (as the plain text prints it); NaN/inf
+/// become null (json::number).
+struct JsonWriter : Walker<JsonWriter> {
+  json::Json root;
+  std::vector<json::Json*> open_;  ///< the objects and arrays being filled, innermost last
+  /// Where the next value goes: the root, the next element of an array or a key of an object.
+  json::Json& slot(std::string_view name) {
+    if (open_.empty()) return root;
+    json::Json& top = *open_.back();
+    if (top.is_array()) {
+      top.push_back(nullptr);
+      return top.back();
+    }
+    return top[std::string(name)];
+  }
+  void begin(std::string_view name) { open(name, json::Json::object()); }
+  void end() { open_.pop_back(); }
+  void begin_seq(std::string_view name) { open(name, json::Json::array()); }
+  void end_seq() { open_.pop_back(); }
+  void open(std::string_view name, json::Json empty) {
+    json::Json& s = slot(name);
+    s = std::move(empty);
+    open_.push_back(&s);
+  }
+  template <class T>
+  void leaf(std::string_view name, const T& x) {
+    json::Json& s = slot(name);
+    using U = std::remove_cvref_t<T>;
+    if constexpr (std::is_same_v<U, bool>) {
+      s = x;
+    } else if constexpr (std::is_floating_point_v<U>) {
+      s = json::number(static_cast<double>(x));
+    } else if constexpr (std::is_arithmetic_v<U> && std::is_signed_v<U>) {
+      s = static_cast<std::int64_t>(x);
+    } else if constexpr (std::is_arithmetic_v<U>) {
+      s = static_cast<std::uint64_t>(x);  // uint8 as a number, as ROS 2 tools print it
+    } else if constexpr (std::is_same_v<U, std::string>) {
+      s = x;
+    } else {
+      s = std::string(x.c_str());
+    }
+  }
+};
+
 template <class M>
 std::string text_of(const M& m, TextStyle s) {
-  TextWriter w(s);
+  if (s == TextStyle::Json) {
+    JsonWriter w;
+    w.begin("");
+    fields(w, m);
+    w.end();
+    return json::dump(w.root);
+  }
+  TextWriter w;
   w.begin("");
   fields(w, m);
   w.end();
@@ -285,7 +332,7 @@ struct Flattener : Walker<Flattener> {
   std::string pending_index() { return pending_index_value; }
   template <class T>
   void leaf(std::string_view name, const T& x) {
-    TextWriter w(TextStyle::Plain);
+    TextWriter w;
     w.leaf("", x);
     std::string v = w.out;
     if (v.size() >= 2 && v.front() == '"') {

@@ -41,8 +41,8 @@ Parsed parse(CLI::App& app, int argc, const char* const* argv);
 /// Parses words already split (first word first), e.g. one line of a command session.
 Parsed parse(CLI::App& app, std::vector<std::string> words);
 
-/// The arguments no option or positional took, in command-line order, of `app` and of the
-/// subcommands that ran.
+/// The arguments no option or positional took: `app`'s (in command-line order), then those of
+/// the subcommands that ran.
 std::vector<std::string> unknown(const CLI::App& app);
 
 /// The values an option was given (its last occurrence's `n`), or nullopt when it was not given.
