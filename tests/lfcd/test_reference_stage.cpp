@@ -54,7 +54,7 @@ class ReferenceStageTest : public ::testing::Test {
   DaemonConfig cfg;
   ReferenceStage stage;
   MocapState mocap{};
-  ObstacleBuffer obstacles{};
+  ObstacleSet obstacles{};
   Arr3 pos{0.0, 0.0, 0.0};
   std::int64_t now = 1000 * kMs;
 };

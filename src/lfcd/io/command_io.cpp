@@ -9,7 +9,7 @@
 namespace lfc::lfcd {
 
 CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands,
-                     AnswerQueue& answers, rt::LatestValue<ObstacleBuffer>& obstacles,
+                     AnswerQueue& answers, rt::LatestValue<ObstacleSet>& obstacles,
                      rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
     : commands_in_(participant, config.dds.topics, dds::CommandLimits{}),
       obstacles_in_(participant, config.dds.topics.obstacles, dds::QosClass::Stream),

@@ -6,7 +6,7 @@
 //     CAN interface at once, so the stop does not wait for the next mocap sample;
 //   - answers from the state machine -> rt/lfc/command_ack (with the reason when rejected); an
 //     accepted disarm clears the kill override;
-//   - rt/lfc/obstacles -> ObstacleBuffer (bad arrays are reported and ignored).
+//   - rt/lfc/obstacles -> ObstacleSet (bad arrays are reported and ignored).
 // Threading: its own std::thread, blocked on a DDS WaitSet (commands, obstacles, a guard for
 // shutdown), so a command is handled as soon as it arrives; start()/stop() from main.
 
@@ -30,7 +30,7 @@ namespace lfc::lfcd {
 class CommandIo {
  public:
   CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands, AnswerQueue& answers,
-            rt::LatestValue<ObstacleBuffer>& obstacles, rt::LatestValue<OutputOverride>& override_out,
+            rt::LatestValue<ObstacleSet>& obstacles, rt::LatestValue<OutputOverride>& override_out,
             rt::Event& can_wake);
   ~CommandIo();
   CommandIo(const CommandIo&) = delete;
@@ -50,7 +50,7 @@ class CommandIo {
   std::string mission_name_;
   CommandQueue& commands_;
   AnswerQueue& answers_;
-  rt::LatestValue<ObstacleBuffer>& obstacles_;
+  rt::LatestValue<ObstacleSet>& obstacles_;
   rt::LatestValue<OutputOverride>& override_;
   rt::Event& can_wake_;
   OutputOverride ov_{};

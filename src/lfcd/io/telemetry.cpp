@@ -46,7 +46,7 @@ void Telemetry::write_row(std::int64_t now_ns, const ReferenceState& r, const At
   if (csv_t0_ns_ == 0) csv_t0_ns_ = now_ns;
   const EulerZyx e = euler_zyx(eigq(r.mocap.q_WB));
   const double roll = e.roll_rad, pitch = e.pitch_rad, yaw = e.yaw_rad;
-  ObstacleBuffer ob;
+  ObstacleSet ob;
   Arr3 o{0.0, 0.0, 0.0};
   if (src_.obstacles.read(ob) > 0 && ob.count > 0) o = ob.items[0].pos_W_m;
   char line[640];

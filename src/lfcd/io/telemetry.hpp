@@ -28,7 +28,7 @@ class Telemetry {
     rt::LatestValue<AttitudeCommand>& command;
     rt::LatestValue<BusHealth>& bus;
     TransitionQueue& transitions;
-    rt::LatestValue<ObstacleBuffer>& obstacles;
+    rt::LatestValue<ObstacleSet>& obstacles;
     const dds::MocapReader& mocap_reader;
     std::vector<const rt::ThreadMonitor*> monitors;
   };

@@ -33,7 +33,7 @@ class ReferenceGenerator {
     rt::LatestValue<MocapState>& mocap;
     rt::LatestValue<BusHealth>& bus;
     rt::LatestValue<SupervisorState>& supervisor;
-    rt::LatestValue<ObstacleBuffer>& obstacles;
+    rt::LatestValue<ObstacleSet>& obstacles;
     CommandQueue& commands;
     AnswerQueue& answers;
     TransitionQueue& transitions;
@@ -51,7 +51,7 @@ class ReferenceGenerator {
   // Scratch copies of the buffers, members so that a cycle's stack stays small.
   MocapState mocap_{};
   SupervisorState supervisor_{};
-  ObstacleBuffer obstacles_{};
+  ObstacleSet obstacles_{};
   std::array<dds::CommandRequest, kCommandQueueDepth> commands_{};
 };
 

@@ -89,7 +89,7 @@ ReferenceOutputs ReferenceStage::step(const ReferenceInputs& in, std::int64_t no
                           transitioned ? &o.last : nullptr, metrics_updated_ ? &metrics_ : nullptr};
 }
 
-void ReferenceStage::build_reference(const flight::Output& o, const MocapState& m, const ObstacleBuffer* obstacles,
+void ReferenceStage::build_reference(const flight::Output& o, const MocapState& m, const ObstacleSet* obstacles,
                                      std::int64_t now_ns, double dt_s) noexcept {
   const bool entered = ref_.transitions != o.transitions;
   const Eigen::Vector3d p = eig(m.pos_W_m);

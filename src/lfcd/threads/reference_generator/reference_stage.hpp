@@ -29,8 +29,6 @@ namespace lfc::lfcd {
 
 inline constexpr std::size_t kCommandQueueDepth = 16;
 
-/// The obstacles as the command thread takes them from DDS: lfc::ObstacleSet (values.hpp).
-using ObstacleBuffer = ObstacleSet;
 
 /// Mission tracking figures (vehicle from mocap against the virtual leader).
 struct MissionMetrics {
@@ -48,7 +46,7 @@ struct ReferenceInputs {
   const MocapState* mocap = nullptr;
   BusHealth bus{};  ///< default (stamp_ns 0): the CAN thread has not reported
   const SupervisorState* supervisor = nullptr;
-  const ObstacleBuffer* obstacles = nullptr;
+  const ObstacleSet* obstacles = nullptr;
   std::span<const dds::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
 };
 
@@ -72,7 +70,7 @@ class ReferenceStage {
 
  private:
   void answer(std::span<const dds::CommandRequest> commands, const flight::Inputs& in) noexcept;
-  void build_reference(const flight::Output& o, const MocapState& m, const ObstacleBuffer* obstacles,
+  void build_reference(const flight::Output& o, const MocapState& m, const ObstacleSet* obstacles,
                        std::int64_t now_ns, double dt_s) noexcept;
   bool track_mission(const Eigen::Vector3d& p_W_m, std::size_t n_obstacles, bool mission_ended) noexcept;
 
