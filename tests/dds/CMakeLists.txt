@@ -2,14 +2,14 @@ lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp asan_options.cpp LIBS lfc
 
 # Pure cores, no DDS traffic.
 lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp test_dds_config.cpp
-         LIBS lfc::dds)
+         LIBS lfc::dds_tools)
 
 # DDS traffic: in-process and with lfc-topic in other processes. Each CTest entry picks a domain
 # from its pid (test_support.hpp).
 # Serial: these discover and exchange samples between processes, and two CI runs lost every ack of
 # CommandLink.ARepeatedRequestIsPassedOnOnceAndItsAckResent while other DDS tests ran beside it.
 foreach(t test_dds_pubsub test_mocap_reader test_lfc_topic)
-  lfc_test(${t} SOURCES ${t}.cpp asan_options.cpp LIBS lfc::dds TIMEOUT 180 SERIAL)
+  lfc_test(${t} SOURCES ${t}.cpp asan_options.cpp LIBS lfc::dds_tools TIMEOUT 180 SERIAL)
   add_dependencies(${t} lfc-topic)
   target_compile_definitions(${t} PRIVATE
     LFC_TOPIC_BIN="$<TARGET_FILE:lfc-topic>"

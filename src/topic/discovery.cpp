@@ -1,4 +1,4 @@
-#include "lfc_topic_discovery.hpp"
+#include "discovery.hpp"
 
 #include <algorithm>
 #include <chrono>

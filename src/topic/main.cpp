@@ -15,7 +15,7 @@
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
-#include "lfc_topic_discovery.hpp"
+#include "discovery.hpp"
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
