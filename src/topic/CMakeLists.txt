@@ -23,6 +23,6 @@ target_include_directories(lfc_dds_tools PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(lfc_dds_tools PUBLIC lfc::dds)
 lfc_target_warnings(lfc_dds_tools)
 
-add_executable(lfc-topic main.cpp discovery.cpp)
+add_executable(lfc-topic main.cpp common.cpp list.cpp echo.cpp hz.cpp pub.cpp command.cpp record.cpp export.cpp discovery.cpp)
 target_link_libraries(lfc-topic PRIVATE lfc::dds_tools)
 lfc_target_warnings(lfc-topic)
