@@ -26,10 +26,23 @@ lfc_ensure_packages() {
   command -v node >/dev/null || lfc_die "Node.js is needed for the MCAP reader test (apt-get install nodejs npm)"
 }
 
+# Compiler cache: ccache (scripts/packages.txt) when it is installed, unless LFC_CCACHE=0. Paths
+# are hashed relative to the checkout and its folder is not hashed, so a fresh clone of the same
+# commit (CI) hits the cache an earlier build filled, wherever it lies (the debug information of
+# a cached object may then name the folder of the build that filled the cache).
+lfc_compiler_cache() {
+  [ "${LFC_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null || return 0
+  export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  export CCACHE_BASEDIR="$LFC_ROOT" CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-20G}"
+  export CCACHE_NOHASHDIR=true
+  return 0
+}
+
 # lfc_build PRESET [TARGET...]: configure once, then build incrementally.
 lfc_build() {
   local preset=$1; shift
   local dir="$LFC_ROOT/build/$preset"
+  lfc_compiler_cache
   if [ ! -f "$dir/build.ninja" ]; then
     lfc_log "configuring ($preset)"
     (cd "$LFC_ROOT" && cmake --preset "$preset" >/dev/null) || lfc_die "cmake configure ($preset) failed"

@@ -167,33 +167,19 @@ StateMachine::StateMachine(const Config& config) : cfg_(config) {
   } catch (const config::KeyError& e) {
     throw std::invalid_argument(std::string("flight::Config.") + e.what());
   }
-  require(positive(cfg_.mocap_stale_ms), "mocap_stale_ms", "must be > 0");
-  require(positive(cfg_.mocap_lost_ms) && cfg_.mocap_lost_ms > cfg_.mocap_stale_ms, "mocap_lost_ms",
-          "must be > mocap_stale_ms");
-  require(positive(cfg_.mocap_min_rate_hz), "mocap_min_rate_hz", "must be > 0");
-  require(positive(cfg_.mocap_max_rate_hz) && cfg_.mocap_max_rate_hz > cfg_.mocap_min_rate_hz,
-          "mocap_max_rate_hz", "must be > mocap_min_rate_hz");
-  require(positive(cfg_.takeoff_height_m), "takeoff_height_m", "must be > 0");
-  require(positive(cfg_.takeoff_tolerance_m), "takeoff_tolerance_m", "must be > 0");
-  require(positive(cfg_.land_speed_mps), "land_speed_mps", "must be > 0");
-  require(positive(cfg_.landed_height_m), "landed_height_m", "must be > 0");
-  require(positive(cfg_.landed_speed_mps), "landed_speed_mps", "must be > 0");
-  require(std::isfinite(cfg_.landed_time_s) && cfg_.landed_time_s >= 0.0, "landed_time_s", "must be >= 0");
-  require(positive(cfg_.blind_descent_speed_mps), "blind_descent_speed_mps", "must be > 0");
-  require(std::isfinite(cfg_.blind_landing_margin_s) && cfg_.blind_landing_margin_s >= 0.0,
-          "blind_landing_margin_s", "must be >= 0");
-  require(positive(cfg_.deadline_window_s), "deadline_window_s", "must be > 0");
+  // Keys outside the table.
   require(cfg_.deadline_land_windows >= 1, "deadline_land_windows", "must be >= 1");
+  require(std::isfinite(cfg_.geofence_hold_s) && cfg_.geofence_hold_s >= 0.0, "geofence_hold_s", "must be >= 0");
+  require(positive(cfg_.ahrs_late_ms), "ahrs_late_ms", "must be > 0");
+  // The rules between keys.
+  require(cfg_.mocap_lost_ms > cfg_.mocap_stale_ms, "mocap_lost_ms", "must be > mocap_stale_ms");
+  require(cfg_.mocap_max_rate_hz > cfg_.mocap_min_rate_hz, "mocap_max_rate_hz", "must be > mocap_min_rate_hz");
   require(cfg_.geofence_min_W_m.allFinite() && cfg_.geofence_max_W_m.allFinite() &&
               (cfg_.geofence_max_W_m.array() > cfg_.geofence_min_W_m.array()).all(),
           "geofence_max_W_m", "must be finite and > geofence_min_W_m on every axis");
-  require(std::isfinite(cfg_.geofence_hold_s) && cfg_.geofence_hold_s >= 0.0, "geofence_hold_s", "must be >= 0");
-  require(positive(cfg_.ahrs_late_ms), "ahrs_late_ms", "must be > 0");
-  require(positive(cfg_.ahrs_hold_ms) && cfg_.ahrs_hold_ms > cfg_.ahrs_late_ms, "ahrs_hold_ms",
-          "must be > ahrs_late_ms");
-  require(positive(cfg_.ahrs_land_ms) && cfg_.ahrs_land_ms > cfg_.ahrs_hold_ms, "ahrs_land_ms",
-          "must be > ahrs_hold_ms");
-  require(positive(cfg_.fc_lost_ms) && cfg_.fc_lost_ms >= cfg_.ahrs_land_ms, "fc_lost_ms", "must be >= ahrs_land_ms");
+  require(cfg_.ahrs_hold_ms > cfg_.ahrs_late_ms, "ahrs_hold_ms", "must be > ahrs_late_ms");
+  require(cfg_.ahrs_land_ms > cfg_.ahrs_hold_ms, "ahrs_land_ms", "must be > ahrs_hold_ms");
+  require(cfg_.fc_lost_ms >= cfg_.ahrs_land_ms, "fc_lost_ms", "must be >= ahrs_land_ms");
 }
 
 bool StateMachine::flying() const noexcept {

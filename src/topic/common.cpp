@@ -92,6 +92,20 @@ void check_qos(const MatchStatus& st, const std::string& topic) {
 
 
 /// Resolves the topic's type (resolve_type) and opens a reader matching its writers' QoS.
+Subscription::Subscription(Context& c, const std::string& topic_name, Args& a) : topic(topic_name) {
+  const std::string type_arg = a.text("--type", "");
+  const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  reader = open_reader(c, topic, type_arg, timeout);
+  ws.attach_condition(reader->reader.get()->get_statuscondition());
+}
+
+bool Subscription::wait(double timeout_s) {
+  check_qos(reader->reader.status(), topic);
+  return wait_any(ws, timeout_s);
+}
+
 std::unique_ptr<GenericReader> open_reader(Context& c, const std::string& topic, const std::string& type_arg,
                                            double timeout_s) {
   TopicSummary s;

@@ -7,18 +7,11 @@ int cmd_echo(Context& c, Args& a) {
   const std::string topic = a.pop_front("TOPIC");
   const bool json = a.flag("--json");
   const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
-  const std::string type_arg = a.text("--type", "");
-  const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
-  a.rest();
-  c.start();
-  const auto reader = open_reader(c, topic, type_arg, timeout);
-  GenericReader& r = *reader;
-  fdds::WaitSet ws;
-  ws.attach_condition(r.reader.get()->get_statuscondition());
+  Subscription sub(c, topic, a);
+  GenericReader& r = *sub.reader;
   long n = 0;
   while (!g_stop && (count == 0 || n < count)) {
-    check_qos(r.reader.status(), topic);
-    if (!wait_any(ws, 0.2)) continue;
+    if (!sub.wait(0.2)) continue;
     while ((count == 0 || n < count) && r.reader.take_untyped(r.sample.get(), r.info)) {
       std::printf("%s\n", r.sample.text(json ? TextStyle::Json : TextStyle::Plain).c_str());
       std::fflush(stdout);

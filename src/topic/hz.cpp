@@ -7,23 +7,16 @@ int cmd_hz(Context& c, Args& a) {
   const std::string topic = a.pop_front("TOPIC");
   const double duration = a.number("--duration", 0, 0, 1e9);
   const double window = a.number("--window", 2.0, 0.1, 60);
-  const std::string type_arg = a.text("--type", "");
-  const double timeout = a.number("--timeout", 3.0, 0.1, 3600);
-  a.rest();
-  c.start();
-  const auto reader = open_reader(c, topic, type_arg, timeout);
-  GenericReader& r = *reader;
-  fdds::WaitSet ws;
-  ws.attach_condition(r.reader.get()->get_statuscondition());
+  Subscription sub(c, topic, a);
+  GenericReader& r = *sub.reader;
   lfc::mocap::RateMonitor rate(1e-3, 1e6, window);
   const std::int64_t start = lfc::mono_now_ns();
   std::int64_t next_print = start + 1'000'000'000;
   std::uint64_t total = 0;
   while (!g_stop) {
-    check_qos(r.reader.status(), topic);
     const std::int64_t now = lfc::mono_now_ns();
     if (duration > 0 && static_cast<double>(now - start) * 1e-9 >= duration) break;
-    if (wait_any(ws, 0.05)) {
+    if (sub.wait(0.05)) {
       while (r.reader.take_untyped(r.sample.get(), r.info)) {
         rate.record(lfc::mono_now_ns());
         ++total;

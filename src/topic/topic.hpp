@@ -167,6 +167,17 @@ void check_qos(const MatchStatus& st, const std::string& topic);
 std::unique_ptr<GenericReader> open_reader(Context& c, const std::string& topic, const std::string& type_arg,
                                            double timeout_s);
 bool wait_any(fdds::WaitSet& ws, double timeout_s);
+
+/// What echo and hz start with: the last options (--type, --timeout; then no more arguments),
+/// the participant, a reader matching the topic's writers and a WaitSet on it.
+struct Subscription {
+  Subscription(Context& c, const std::string& topic, Args& a);
+  /// Waits up to timeout_s for samples (reporting a QoS mismatch first); false when none came.
+  bool wait(double timeout_s);
+  std::string topic;
+  std::unique_ptr<GenericReader> reader;
+  fdds::WaitSet ws;
+};
 /// Waits for `count` matched endpoints; returns early (false) on a QoS incompatibility.
 bool wait_matched(const MatchStatus& st, int count, double timeout_s);
 QosClass qos_for_topic(const Context& c, const std::string& topic, const std::string& explicit_class);
