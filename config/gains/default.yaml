@@ -35,7 +35,7 @@ lfc:
   k_ob: [4, 4, 4]
   k_p: [0.2, 0.2, 0.2]
   k_d: [0.1, 0.1, 0.1]
-  field_amplitude_mps: [6, 6, 0.0]
+  field_amplitude_mps: [6, 6, 6]   # a_z on: obstacles above and below the path push vertically
   zone_sigmas: 2.25
   cutoff_sigmas: 4.0
   lateral_gain: 1.5
@@ -44,4 +44,9 @@ lfc:
   core_m: 0.05
   min_relative_speed_mps: 0.02
   max_ref_speed_mps: 3.0
+  max_pull_mps: 2.0        # bound on |K_CL (L - r)|: a leader beyond an obstacle cannot drag the reference through it
+  margin_m: 0.10           # keep-out = vehicle body radius + margin from every obstacle surface
+  barrier_rate_ps: 2.0     # 1/s: approach to the keep-out at most this times the distance left (~ position loop bandwidth)
+  max_ref_accel_mps2: 3.0  # the rate changes by at most this per second (17 deg of tilt: the rest of 30 is the loop's)
+  field_at: reference      # reference | vehicle (the paper's evaluation point; it oscillates in a zone: docs/guidance.md)
   max_obstacles: 1024

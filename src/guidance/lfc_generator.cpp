@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lfc::guidance {
 
@@ -21,7 +22,13 @@ LfcConfig LfcConfig::from_section(const config::Section& s) {
   c.core_m = s.number("core_m", c.core_m, {});
   c.min_relative_speed_mps = s.number("min_relative_speed_mps", c.min_relative_speed_mps, {});
   c.max_ref_speed_mps = s.number("max_ref_speed_mps", c.max_ref_speed_mps, {});
+  c.max_pull_mps = s.number("max_pull_mps", c.max_pull_mps, {});
+  c.margin_m = s.number("margin_m", c.margin_m, {});
+  c.barrier_rate_ps = s.number("barrier_rate_ps", c.barrier_rate_ps, {});
+  c.max_ref_accel_mps2 = s.number("max_ref_accel_mps2", c.max_ref_accel_mps2, {});
   c.max_obstacles = static_cast<std::size_t>(s.integer("max_obstacles", 1024, {1, 100000}));
+  c.field_at = s.choice("field_at", "reference", {"reference", "vehicle"}) == "vehicle" ? FieldPoint::vehicle
+                                                                                       : FieldPoint::reference;
   c.validate(Checker(s));
   s.finish();
   return c;
@@ -42,11 +49,29 @@ void LfcConfig::validate(const Checker& c) const {
   c.range("core_m", core_m, 1e-4, 1.0);
   c.range("min_relative_speed_mps", min_relative_speed_mps, 1e-4, 10.0);
   c.range("max_ref_speed_mps", max_ref_speed_mps, 0.1, 50.0);
+  c.range("max_pull_mps", max_pull_mps, 0.05, 50.0);
+  c.range("margin_m", margin_m, 0.0, 5.0);
+  c.range("barrier_rate_ps", barrier_rate_ps, 0.1, 20.0);
+  c.range("max_ref_accel_mps2", max_ref_accel_mps2, 0.1, 50.0);
   c.range("max_obstacles", static_cast<double>(max_obstacles), 1.0, 100000.0);
 }
 
-LfcGenerator::LfcGenerator(const LfcConfig& config) : config_(config), strengths_(config.max_obstacles, 0.0) {
+namespace {
+
+// The side every tie goes to: left of the leader's horizontal motion, +y for a hovering leader.
+Eigen::Vector2d preferred_side(const TrajectorySample& leader, double min_speed) noexcept {
+  const Eigen::Vector2d v = leader.vel_W_mps.head<2>();
+  const double n = v.norm();
+  return n >= min_speed ? Eigen::Vector2d(-v.y() / n, v.x() / n) : Eigen::Vector2d::UnitY();
+}
+
+}  // namespace
+
+LfcGenerator::LfcGenerator(const LfcConfig& config, double body_radius_m)
+    : config_(config), keep_out_m_(body_radius_m + config.margin_m), strengths_(config.max_obstacles, 0.0),
+      constraints_(config.max_obstacles) {
   config_.validate(Checker("lfc"));
+  Checker("lfc").range("body_radius_m", body_radius_m, 0.0, 5.0);
 }
 
 void LfcGenerator::reset(const Eigen::Vector3d& ref_pos_W_m) noexcept {
@@ -57,10 +82,11 @@ void LfcGenerator::reset(const Eigen::Vector3d& ref_pos_W_m) noexcept {
 
 Eigen::Vector3d LfcGenerator::field(const Eigen::Vector3d& p, const TrajectorySample& leader,
                                     std::span<const ObstacleState> obstacles, std::span<double> g_out) const noexcept {
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
   const double q_cut = 0.5 * config_.cutoff_sigmas * config_.cutoff_sigmas;
   const double g_cut = std::exp(-q_cut);
   const double core2 = config_.core_m * config_.core_m;
+  const Eigen::Vector2d side = preferred_side(leader, config_.min_relative_speed_mps);
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (std::size_t m = 0; m < obstacles.size(); ++m) {
     const ObstacleState& o = obstacles[m];
     if (m < g_out.size()) g_out[m] = 0.0;
@@ -75,30 +101,84 @@ Eigen::Vector3d LfcGenerator::field(const Eigen::Vector3d& p, const TrajectorySa
       const double dz = std::abs(d.z()) - o.half_height_m;
       const double dz_out = dz > 0.0 ? std::copysign(dz, d.z()) : 0.0;
       d.z() = dz_out;  // the direction is horizontal beside the wall, vertical beyond the caps
-      const double radial = rho > o.radius_m ? (rho - o.radius_m) / rho : 0.0;
-      D = Eigen::Vector3d(d.x() * radial, d.y() * radial, dz_out);
+      const double radial_part = rho > o.radius_m ? (rho - o.radius_m) / rho : 0.0;
+      D = Eigen::Vector3d(d.x() * radial_part, d.y() * radial_part, dz_out);
     }
-    const double c = (o.zone_radius_m - o.radius_m) / config_.zone_sigmas;
-    const double q = D.squaredNorm() / (2.0 * c * c);
+    const Eigen::Vector3d c = o.extent_m.isZero(0.0)
+                                  ? Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / config_.zone_sigmas)
+                                  : o.extent_m;
+    const double q = 0.5 * D.cwiseQuotient(c).squaredNorm();
     if (q >= q_cut) continue;
     const double g = (std::exp(-q) - g_cut) / (1.0 - g_cut);
+    const Eigen::Vector3d& a = o.gain_mps.isZero(0.0) ? config_.field_amplitude_mps : o.gain_mps;
 
-    // Approach direction of the obstacle relative to the leader (horizontal).
-    Eigen::Vector2d w = (o.vel_W_mps - leader.vel_W_mps).head<2>();
-    if (w.norm() >= config_.min_relative_speed_mps) {
-      w.normalize();
-    } else {
-      w = (leader.pos_W_m - o.pos_W_m).head<2>();
-      w = w.norm() > 1e-3 ? Eigen::Vector2d(w.normalized()) : Eigen::Vector2d::UnitX();
+    // Approach direction of the obstacle relative to the leader (horizontal). The lateral part
+    // is about passing: its weight fades linearly to zero below min_relative_speed_mps, so that
+    // with nothing moving relative to the leader the field is radial and the reference rests.
+    const Eigen::Vector2d w = (o.vel_W_mps - leader.vel_W_mps).head<2>();
+    const double w_norm = w.norm();
+    const double passing = std::min(1.0, w_norm / config_.min_relative_speed_mps);
+    Eigen::Vector3d dir = d / std::sqrt(d.squaredNorm() + core2);
+    if (passing > 0.0) {
+      // Each obstacle's own side, its tie going to the one preferred side: two obstacles
+      // approaching from opposite directions agree on it instead of cancelling.
+      Eigen::Vector2d l(-w.y() / w_norm, w.x() / w_norm);  // z x w
+      if (l.dot(side) < 0.0) l = -l;
+      const double lambda = config_.lateral_gain *
+                            std::clamp((d.head<2>().dot(l) + config_.tie_break_m) / config_.lateral_ramp_m, -1.0, 1.0);
+      dir += passing * lambda * Eigen::Vector3d(l.x(), l.y(), 0.0);
     }
-    const Eigen::Vector3d lateral(-w.y(), w.x(), 0.0);  // z x w
-    const double lambda =
-        config_.lateral_gain * std::clamp((d.dot(lateral) + config_.tie_break_m) / config_.lateral_ramp_m, -1.0, 1.0);
-    const Eigen::Vector3d dir = d / std::sqrt(d.squaredNorm() + core2) + lambda * lateral;
-    v += g * config_.field_amplitude_mps.cwiseProduct(dir);
+    v += g * a.cwiseProduct(dir);
     if (m < g_out.size()) g_out[m] = g;
   }
   return v;
+}
+
+Eigen::Vector3d LfcGenerator::barrier(const Eigen::Vector3d& r, Eigen::Vector3d u, std::span<const ObstacleState> obstacles,
+                                      const Eigen::Vector3d& fallback) noexcept {
+  const double rate = config_.barrier_rate_ps;
+  state_.barrier_active = 0;
+  state_.overrun_obstacles = 0;
+  state_.min_keep_out_clearance_m = std::numeric_limits<double>::infinity();
+  // Obstacle o's keep-out as a half-space of rates: n . u >= n . v_o - rate h =: b. Only those
+  // that can bind at the speed limit are kept.
+  std::size_t count = 0;
+  for (const ObstacleState& o : obstacles) {
+    const double h = o.clearance_m(r) - keep_out_m_;
+    state_.min_keep_out_clearance_m = std::min(state_.min_keep_out_clearance_m, h);
+    if (rate * h > config_.max_ref_speed_mps + o.vel_W_mps.norm()) continue;  // cannot bind
+    Eigen::Vector3d n = o.outward_normal(r);
+    if (n.isZero(0.0)) n = fallback;
+    constraints_[count++] = {n, n.dot(o.vel_W_mps) - rate * h, 0.0};
+  }
+  // The least change of u that satisfies all of them: Hildreth's iteration on the dual (each
+  // multiplier in turn, kept >= 0), which converges to the projection onto the intersection
+  // also where two constraints nearly face each other (the mouth of a narrow passage), where
+  // projecting onto one constraint after the other creeps.
+  const std::span<Constraint> cs(constraints_.data(), count);
+  for (const Constraint& c : cs) {
+    if (c.n.dot(u) < c.b) ++state_.barrier_active;
+  }
+  if (state_.barrier_active > 0) {
+    for (int pass = 0; pass < kBarrierPasses; ++pass) {
+      double largest = 0.0;
+      for (Constraint& c : cs) {
+        const double lambda = std::max(0.0, c.lambda + (c.b - c.n.dot(u)) / c.n.squaredNorm());
+        u += (lambda - c.lambda) * c.n;
+        largest = std::max(largest, std::abs(lambda - c.lambda));
+        c.lambda = lambda;
+      }
+      if (largest < 1e-12) break;
+    }
+  }
+  const double speed = u.norm();
+  if (speed > config_.max_ref_speed_mps) u *= config_.max_ref_speed_mps / speed;
+  // Left violated (beyond the iteration's tolerance): no rate within the speed limit holds this
+  // keep-out, or no rate at all holds all of them.
+  for (const Constraint& c : cs) {
+    if (c.b - c.n.dot(u) > kBarrierTolerance_mps) ++state_.overrun_obstacles;
+  }
+  return u;
 }
 
 Status LfcGenerator::step(const TrajectorySample& leader, const VehicleSample& vehicle,
@@ -115,26 +195,44 @@ Status LfcGenerator::step(const TrajectorySample& leader, const VehicleSample& v
   }
   if (!state_.initialized) reset(vehicle.pos_W_m);
 
-  const std::span<double> g(strengths_.data(), used);
-  const Eigen::Vector3d v_ob = field(vehicle.pos_W_m, leader, obs, g);
-  const Eigen::Vector3d& r = state_.output.pos_W_m;
+  const Eigen::Vector3d r = state_.output.pos_W_m;
   const Eigen::Vector3d& p = vehicle.pos_W_m;
   const Eigen::Vector3d& v = vehicle.vel_W_mps;
+  const std::span<double> g(strengths_.data(), used);
+  const Eigen::Vector3d v_ob = field(config_.field_at == FieldPoint::vehicle ? p : r, leader, obs, g);
 
   // (12) with (13) and (11); dr/dt appears on both sides (through e_hat_dot and dE/dt):
-  //   dr/dt (1 + K_ob + K_D) = K_S v_L + K_CL (L - r) + K_ob (v_L + V_ob) + K_P (p - r) + K_D v
+  //   dr/dt (1 + K_ob + K_D) = K_S v_L + P + K_ob (v_L + V_ob) + K_P (p - r) + K_D v
+  // with the leader's pull P = K_CL (L - r) bounded, so that a leader beyond an obstacle cannot
+  // drag the reference through it.
   const Eigen::Vector3d E = p - r;  // (11), with e_j = 0
-  const Eigen::Vector3d rhs = config_.k_s.cwiseProduct(leader.vel_W_mps) +
-                              config_.k_cl.cwiseProduct(leader.pos_W_m - r) +
+  Eigen::Vector3d pull = config_.k_cl.cwiseProduct(leader.pos_W_m - r);
+  const double pull_norm = pull.norm();
+  if (pull_norm > config_.max_pull_mps) pull *= config_.max_pull_mps / pull_norm;
+  const Eigen::Vector3d rhs = config_.k_s.cwiseProduct(leader.vel_W_mps) + pull +
                               config_.k_ob.cwiseProduct(leader.vel_W_mps + v_ob) + config_.k_p.cwiseProduct(E) +
                               config_.k_d.cwiseProduct(v);
   Eigen::Vector3d r_dot = rhs.cwiseQuotient(Eigen::Vector3d::Ones() + config_.k_ob + config_.k_d);
   const double speed = r_dot.norm();
   if (speed > config_.max_ref_speed_mps) r_dot *= config_.max_ref_speed_mps / speed;
+  // The rate changes by at most max_ref_accel per second: a reference the vehicle can follow
+  // (and whose acceleration feed-forward is its true one). reset() starts the rate at zero:
+  // engaging is bumpless for a vehicle at rest. The keep-out barrier comes after, and may exceed
+  // the limit: an obstacle that appears on the reference, or closes faster than the limit allows
+  // to brake, is a matter of safety, not of smoothness.
+  const Eigen::Vector3d change = r_dot - state_.output.vel_W_mps;
+  const double step_max = config_.max_ref_accel_mps2 * dt_s;
+  if (change.norm() > step_max) r_dot = state_.output.vel_W_mps + change * (step_max / change.norm());
+  const Eigen::Vector2d side = preferred_side(leader, config_.min_relative_speed_mps);
+  r_dot = barrier(r, r_dot, obs, Eigen::Vector3d(side.x(), side.y(), 0.0));
 
+  // Feed-forward: the reference's own acceleration (the leader's, plus the field's and the
+  // barrier's braking), differenced and low-passed (from zero at reset).
+  const Eigen::Vector3d accel = (r_dot - state_.output.vel_W_mps) / dt_s;
+  const double alpha = dt_s / (kAccelFilter_s + dt_s);
+  state_.output.acc_W_mps2 += alpha * (accel - state_.output.acc_W_mps2);
   state_.output.pos_W_m = r + dt_s * r_dot;
   state_.output.vel_W_mps = r_dot;
-  state_.output.acc_W_mps2 = leader.acc_W_mps2;
   state_.v_ob_W_mps = v_ob;
   state_.e_hat_dot_mps = leader.vel_W_mps + v_ob - r_dot;  // (13)
   state_.consensus_E_m = E;

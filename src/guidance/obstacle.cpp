@@ -21,9 +21,29 @@ bool ObstacleState::zone_contains(const Eigen::Vector3d& p) const noexcept {
   return clearance_m(p) <= zone_radius_m - radius_m;
 }
 
+Eigen::Vector3d ObstacleState::outward_normal(const Eigen::Vector3d& p) const noexcept {
+  const Eigen::Vector3d d = p - pos_W_m;
+  if (shape == Shape::sphere) {
+    const double n = d.norm();
+    return n > 1e-9 ? Eigen::Vector3d(d / n) : Eigen::Vector3d::Zero();
+  }
+  const double rho = d.head<2>().norm();
+  const double radial = rho - radius_m;
+  const double vertical = std::abs(d.z()) - half_height_m;
+  const Eigen::Vector3d side = rho > 1e-9 ? Eigen::Vector3d(d.x() / rho, d.y() / rho, 0.0) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d cap(0.0, 0.0, d.z() >= 0.0 ? 1.0 : -1.0);
+  if (radial <= 0.0 && vertical <= 0.0) return radial >= vertical ? side : cap;  // inside: nearest way out
+  if (vertical <= 0.0) return side;  // beside the wall
+  if (radial <= 0.0) return cap;     // above or below a cap
+  const Eigen::Vector3d corner = radial * side + vertical * cap;  // beyond the rim
+  return corner / corner.norm();
+}
+
 bool ObstacleState::valid() const noexcept {
+  const bool extents_ok = extent_m.isZero(0.0) || (finite(extent_m) && extent_m.minCoeff() > 0.0);
+  const bool height_ok = shape == Shape::sphere || (half_height_m > 0.0 && !std::isnan(half_height_m));
   return finite(pos_W_m) && finite(vel_W_mps) && finite(radius_m) && finite(zone_radius_m) && radius_m >= 0.0 &&
-         zone_radius_m > radius_m && half_height_m > 0.0 && !std::isnan(half_height_m);
+         zone_radius_m > radius_m && height_ok && finite(gain_mps) && gain_mps.minCoeff() >= 0.0 && extents_ok;
 }
 
 Obstacle::Obstacle(const ObstacleState& initial) : initial_(initial) {
@@ -44,6 +64,14 @@ Obstacle Obstacle::from_section(const config::Section& s) {
   if (s.has("height_m")) {
     if (o.shape == Shape::sphere) throw s.error("height_m", "a sphere has no height (its size is radius_m)");
     o.half_height_m = 0.5 * s.number("height_m", {0.01, 1000.0});
+  }
+  if (s.has("zone_gain_mps")) {
+    const auto a = s.numbers<3>("zone_gain_mps", {0.0, 20.0});
+    o.gain_mps = {a[0], a[1], a[2]};
+  }
+  if (s.has("zone_extent_m")) {
+    const auto c = s.numbers<3>("zone_extent_m", {0.01, 10.0});
+    o.extent_m = {c[0], c[1], c[2]};
   }
   const bool has_path = s.has("waypoints");
   std::optional<WaypointPath> path;

@@ -132,9 +132,9 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::printf("%s: min_clearance %.3f m (body radius %.3f), collision %s, max deviation %.3f m, rms %.4f m, "
-              "recovery %.1f s, %.0fx real time\n",
+              "recovery %.1f s, max tilt %.1f deg, swing %.4f m, %.0fx real time\n",
               s.name.c_str(), s.min_clearance_m, s.body_radius_m, s.collision ? "true" : "false", s.max_deviation_m,
-              s.rms_tracking_error_m, s.recovery_time_s, s.realtime_factor);
+              s.rms_tracking_error_m, s.recovery_time_s, s.max_tilt_deg, s.swing_m, s.realtime_factor);
   std::fflush(stdout);
   if (plots) {
     const int rc = run_plots(out_dir);

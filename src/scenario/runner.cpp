@@ -2,9 +2,12 @@
 
 #include "lfc/common/attitude.hpp"
 #include "lfc/common/json.hpp"
+#include "lfc/mocap/filter.hpp"
 #include "lfc/model/mixer.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +35,88 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// Deterministic on every platform (the standard distributions are not): splitmix64 and
+// Box-Muller.
+class Noise {
+ public:
+  explicit Noise(std::uint64_t seed) : state_(seed) {}
+  double uniform() noexcept {  // in (0, 1)
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+  }
+  double gaussian() noexcept {
+    return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+// The mocap as the daemon sees it (Sensing): poses captured at the mocap rate, delayed, noisy,
+// through the daemon's own MocapProcessor. A fixed ring: no allocation in the loop.
+class SensedMocap {
+ public:
+  SensedMocap(const Sensing& s, const Eigen::Vector3d& start_W_m)
+      : s_(s), noise_(s.seed), processor_(mocap::MocapConfig{}) {
+    state_.pos_W_m = arr(start_W_m);
+  }
+
+  /// At plant time t: captures what is due, delivers what has arrived.
+  void advance(double t, const model::QuadState& x) noexcept {
+    while (next_capture_s_ <= t + 1e-12 && count_ < ring_.size()) {
+      Pending& p = ring_[(head_ + count_) % ring_.size()];
+      p.capture_s = next_capture_s_;
+      p.receive_s = next_capture_s_ + 1e-3 * (s_.mocap_latency_ms + s_.mocap_jitter_ms * noise_.uniform());
+      const Eigen::Vector3d n(noise_.gaussian(), noise_.gaussian(), noise_.gaussian());
+      p.pos_W_m = x.pos_W_m + s_.mocap_noise_m * n;
+      p.q = x.q_WB;
+      ++count_;
+      next_capture_s_ += 1.0 / s_.mocap_rate_hz;
+    }
+    // In order: a sample is not overtaken by a later one with less jitter.
+    while (count_ > 0 && ring_[head_].receive_s <= t + 1e-12) {
+      const Pending& p = ring_[head_];
+      mocap::RawPose raw;
+      raw.pos_m = p.pos_W_m;
+      raw.q = p.q;
+      raw.capture_realtime_ns = ns(p.capture_s);
+      raw.receive_mono_ns = ns(t);
+      raw.receive_realtime_ns = ns(t);
+      if (processor_.process(raw, state_) == mocap::MocapVerdict::Accepted) ++accepted_;
+      head_ = (head_ + 1) % ring_.size();
+      --count_;
+    }
+  }
+
+  /// What the loops see: the latest accepted sample (the start point before the first).
+  [[nodiscard]] guidance::VehicleSample vehicle() const noexcept {
+    return {eig(state_.pos_W_m), state_.vel_valid ? eig(state_.vel_W_mps) : Eigen::Vector3d::Zero()};
+  }
+  [[nodiscard]] std::uint64_t accepted() const noexcept { return accepted_; }
+
+ private:
+  struct Pending {
+    double capture_s = 0.0;
+    double receive_s = 0.0;
+    Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  };
+  static std::int64_t ns(double t_s) noexcept { return std::llround(t_s * 1e9) + 1'000'000'000LL; }
+
+  Sensing s_;
+  Noise noise_;
+  mocap::MocapProcessor processor_;
+  MocapState state_{};
+  std::array<Pending, 256> ring_{};  // 140 ms at 500 Hz: more than latency + jitter allow
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  double next_capture_s_ = 0.0;
+  std::uint64_t accepted_ = 0;
+};
+
 }  // namespace
 
 Runner::Runner(const Scenario& scenario) : sc_(scenario) {}
@@ -46,7 +131,7 @@ Summary Runner::run(std::ostream* csv) {
   model::Mixer mixer(sc_.vehicle);
   control::PositionController position(sc_.gains.position, sc_.vehicle);
   control::AttitudeController attitude(sc_.gains.attitude, sc_.vehicle);
-  guidance::LfcGenerator lfc(sc_.gains.lfc);
+  guidance::LfcGenerator lfc(sc_.gains.lfc, sc_.vehicle.body_radius_m);
   lfc.reset(sc_.initial_pos_W_m);
 
   const std::size_t n_obs = sc_.obstacles.size();
@@ -81,8 +166,14 @@ Summary Runner::run(std::ostream* csv) {
   long sat_count = 0;
   double last_big_error_s = -1.0;
   double min_cos_tilt = 1.0;
+  // Per obstacle over the swing window: in its zone throughout, and the clearance's range.
+  std::vector<char> swing_in_zone(n_obs, 1);
+  std::vector<double> swing_lo(n_obs, std::numeric_limits<double>::infinity());
+  std::vector<double> swing_hi(n_obs, -std::numeric_limits<double>::infinity());
+  const double swing_from_s = sc_.duration_s - kSwingWindow_s;
   model::MixerOutput mix;
   guidance::TrajectorySample leader = sc_.reference.sample(0.0);
+  SensedMocap sensed(sc_.sensing, sc_.initial_pos_W_m);
   std::string line;
   line.reserve(512);
 
@@ -92,12 +183,16 @@ Summary Runner::run(std::ostream* csv) {
     leader = sc_.reference.sample(t);
     for (std::size_t m = 0; m < n_obs; ++m) obs[m] = sc_.obstacles[m].sample(t);
 
+    if (sc_.sensing.enabled) sensed.advance(t, x);
     if (k % kControlDivider == 0) {
-      const guidance::VehicleSample vs{x.pos_W_m, x.vel_W_mps};
+      const guidance::VehicleSample vs =
+          sc_.sensing.enabled ? sensed.vehicle() : guidance::VehicleSample{x.pos_W_m, x.vel_W_mps};
       if (lfc.step(leader, vs, obs, dt_ctrl) != Status::ok) ++sum.rejected_steps;
+      if (lfc.state().barrier_active > 0) ++sum.barrier_steps;
+      if (lfc.state().overrun_obstacles > 0) ++sum.overrun_steps;
       const guidance::LfcOutput& r = lfc.output();
       const control::PositionSetpoint sp{r.pos_W_m, r.vel_W_mps, r.acc_W_mps2, 0.0};
-      if (position.update(sp, x.pos_W_m, x.vel_W_mps, dt_ctrl) != Status::ok) ++sum.rejected_steps;
+      if (position.update(sp, vs.pos_W_m, vs.vel_W_mps, dt_ctrl) != Status::ok) ++sum.rejected_steps;
     }
 
     // Metrics at every plant step.
@@ -112,6 +207,11 @@ Summary Runner::run(std::ostream* csv) {
       }
       sum.min_clearance_m = std::min(sum.min_clearance_m, c);
       in_zone = in_zone || obs[m].zone_contains(leader.pos_W_m);
+      if (t >= swing_from_s) {
+        swing_in_zone[m] = static_cast<char>(swing_in_zone[m] != 0 && obs[m].zone_contains(x.pos_W_m));
+        swing_lo[m] = std::min(swing_lo[m], c);
+        swing_hi[m] = std::max(swing_hi[m], c);
+      }
     }
     if (in_zone) sum.zone_exit_time_s = t;
     if (err > kBackWithin_m) last_big_error_s = t;
@@ -155,6 +255,9 @@ Summary Runner::run(std::ostream* csv) {
     if (plant.step(mix.command, dt) != Status::ok) ++sum.rejected_steps;
   }
 
+  for (std::size_t m = 0; m < n_obs; ++m) {
+    if (swing_in_zone[m] != 0 && swing_hi[m] >= swing_lo[m]) sum.swing_m = std::max(sum.swing_m, swing_hi[m] - swing_lo[m]);
+  }
   sum.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   sum.final_error_m = (plant.state().pos_W_m - leader.pos_W_m).norm();
   sum.rms_tracking_error_m = rms_count > 0 ? std::sqrt(sq_err / static_cast<double>(rms_count)) : 0.0;
@@ -181,6 +284,9 @@ std::string to_json(const Summary& s, bool include_timing) {
                   {"recovery_time_s", number(s.recovery_time_s)},
                   {"recovered", s.recovered},
                   {"max_tilt_deg", number(s.max_tilt_deg)},
+                  {"swing_m", number(s.swing_m)},
+                  {"barrier_steps", s.barrier_steps},
+                  {"overrun_steps", s.overrun_steps},
                   {"motor_saturation_fraction", number(s.motor_saturation_fraction)},
                   {"rejected_steps", s.rejected_steps},
                   {"finite", s.finite}};

@@ -1,5 +1,9 @@
 #include "lfc/scenario/scenario.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
 namespace lfc::scenario {
 namespace {
 std::string folder(const char* sub) { return std::string(LFC_SOURCE_DIR) + "/config/" + sub; }
@@ -17,6 +21,56 @@ GainSet GainSet::from_section(const config::Section& s) {
 GainSet GainSet::load(const std::string& name_or_path, const std::string& referring_file, const std::string& key) {
   const std::string path = config::resolve_named_file(name_or_path, folder("gains"), referring_file, key);
   return from_section(config::Section::load_file(path));
+}
+
+Sensing Sensing::from_section(const config::Section& s) {
+  Sensing c;
+  c.enabled = true;
+  c.mocap_rate_hz = s.number("mocap_rate_hz", c.mocap_rate_hz, {10.0, 500.0});
+  c.mocap_latency_ms = s.number("mocap_latency_ms", c.mocap_latency_ms, {0.0, 90.0});
+  c.mocap_noise_m = s.number("mocap_noise_m", c.mocap_noise_m, {0.0, 0.05});
+  c.mocap_jitter_ms = s.number("mocap_jitter_ms", c.mocap_jitter_ms, {0.0, 50.0});
+  c.seed = static_cast<std::uint64_t>(s.integer("seed", 1, {0, 1000000000}));
+  if (c.mocap_latency_ms + c.mocap_jitter_ms > 95.0) {
+    throw s.error("mocap_jitter_ms", "latency plus jitter must stay below the mocap chain's 100 ms stale limit");
+  }
+  s.finish();
+  return c;
+}
+
+std::optional<Scenario::Unservable> Scenario::unservable() const {
+  // Sampled at 20 Hz over the run: every moment an obstacle's field could reach the leader
+  // (within its cut-off, plus the keep-out), the speed at which it passes the leader.
+  const guidance::LfcConfig& lfc = gains.lfc;
+  const double keep_out = vehicle.body_radius_m + lfc.margin_m;
+  const double max_accel = 9.81 * std::tan(gains.position.max_tilt_deg * std::numbers::pi / 180.0);
+  const double brake_limit = max_accel / lfc.barrier_rate_ps;  // the barrier brakes at rate x speed
+  const double speed_limit = std::min(lfc.max_ref_speed_mps, brake_limit);
+  for (std::size_t m = 0; m < obstacles.size(); ++m) {
+    for (long k = 0; 0.05 * static_cast<double>(k) <= duration_s; ++k) {
+      const double t = 0.05 * static_cast<double>(k);
+      const guidance::ObstacleState o = obstacles[m].sample(t);
+      const guidance::TrajectorySample l = reference.sample(t);
+      const double width = o.extent_m.isZero(0.0) ? (o.zone_radius_m - o.radius_m) / lfc.zone_sigmas : o.extent_m.maxCoeff();
+      if (o.clearance_m(l.pos_W_m) > lfc.cutoff_sigmas * width + keep_out) continue;
+      const double v = (o.vel_W_mps - l.vel_W_mps).norm();
+      if (v <= speed_limit) continue;
+      char buf[320];
+      if (lfc.max_ref_speed_mps <= brake_limit) {
+        std::snprintf(buf, sizeof buf,
+                      "passes the leader at %.2f m/s at t = %.2f s, faster than the reference may move "
+                      "(lfc.max_ref_speed_mps %.2f): no zone can get the vehicle out of its way",
+                      v, t, lfc.max_ref_speed_mps);
+      } else {
+        std::snprintf(buf, sizeof buf,
+                      "passes the leader at %.2f m/s at t = %.2f s; braking for it needs lfc.barrier_rate_ps x "
+                      "%.2f = %.1f m/s^2, more than the %.0f deg tilt limit gives (%.1f m/s^2)",
+                      v, t, v, lfc.barrier_rate_ps * v, gains.position.max_tilt_deg, max_accel);
+      }
+      return Unservable{m, buf};
+    }
+  }
+  return std::nullopt;
 }
 
 Scenario Scenario::load(const std::string& path) {
@@ -45,11 +99,18 @@ Scenario Scenario::from_section(const config::Section& s) {
     sc.initial_pos_W_m = {p[0], p[1], p[2]};
     ini.finish();
   }
+  std::vector<config::Section> obstacle_sections;
   if (s.has("obstacles")) {
-    for (const auto& o : s.sections("obstacles")) sc.obstacles.push_back(guidance::Obstacle::from_section(o));
+    obstacle_sections = s.sections("obstacles");
+    for (const auto& o : obstacle_sections) sc.obstacles.push_back(guidance::Obstacle::from_section(o));
   }
   if (s.has("disturbance")) sc.disturbance = model::DisturbanceModel::from_section(s.section("disturbance"));
+  if (s.has("sensing")) sc.sensing = Sensing::from_section(s.section("sensing"));
   s.finish();
+  if (const auto why = sc.unservable()) {
+    const config::Section& o = obstacle_sections[why->obstacle];
+    throw o.error(o.has("waypoints") ? "waypoints" : "velocity_mps", why->reason);
+  }
   return sc;
 }
 

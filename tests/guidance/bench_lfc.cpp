@@ -12,7 +12,7 @@ namespace {
 
 void BM_LfcStep(benchmark::State& state) {
   using namespace lfc::guidance;
-  LfcGenerator g(LfcConfig{});
+  LfcGenerator g(LfcConfig{}, 0.28);  // the AR.Drone's body radius
   const auto n = static_cast<std::size_t>(state.range(0));
   std::vector<ObstacleState> obs(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -38,6 +38,7 @@ using lfc::Status;
 using namespace lfc::guidance;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
+const double kBody = 0.28;  // the AR.Drone's body radius: keep-out 0.38 m with the default margin
 
 using lfc::test::error_of;
 
@@ -127,6 +128,40 @@ TEST(Obstacle, ClearanceOfCylinderAndSphere) {
   EXPECT_NEAR(s.clearance_m({0, 0.6, 1.8}), 1.0 - 0.35, 1e-12);
 }
 
+TEST(Obstacle, OutwardNormalOfEachRegion) {
+  ObstacleState c = column({0, 0, 1});
+  c.half_height_m = 1.0;  // from z = 0 to z = 2
+  EXPECT_LT((c.outward_normal({1.0, 0, 1}) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);   // beside the wall
+  EXPECT_LT((c.outward_normal({0.1, 0, 2.5}) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-12);  // above the cap
+  EXPECT_LT((c.outward_normal({0.1, 0, -0.5}) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-12);  // below
+  EXPECT_LT((c.outward_normal({0.35 + 0.3, 0, 2.4}) - Eigen::Vector3d(0.6, 0, 0.8)).norm(), 1e-12);  // the rim
+  EXPECT_LT((c.outward_normal({0.3, 0, 1.0}) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);  // inside: nearest wall
+  EXPECT_LT((c.outward_normal({0.0, 0.1, 1.95}) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-12);  // inside: nearest cap
+  EXPECT_EQ(c.outward_normal({0, 0, 1}), Eigen::Vector3d::Zero());  // on the axis, mid-height: undefined
+  ObstacleState s = column({0, 0, 1});
+  s.shape = Shape::sphere;
+  EXPECT_LT((s.outward_normal({0, 0.3, 1.4}) - Eigen::Vector3d(0, 0.6, 0.8)).norm(), 1e-12);
+  EXPECT_EQ(s.outward_normal({0, 0, 1}), Eigen::Vector3d::Zero());
+}
+
+TEST(Obstacle, ValidityOfShapesGainsAndExtents) {
+  ObstacleState s = column({0, 0, 1});
+  s.shape = Shape::sphere;
+  s.half_height_m = 0.0;  // unused for a sphere: no reason to refuse it
+  EXPECT_TRUE(s.valid());
+  ObstacleState c = column({0, 0, 1});
+  c.half_height_m = 0.0;
+  EXPECT_FALSE(c.valid()) << "a cylinder of no height";
+  c.half_height_m = 1.0;
+  c.gain_mps = {1, 1, -1};
+  EXPECT_FALSE(c.valid()) << "a negative zone gain";
+  c.gain_mps = {1, 1, 1};
+  c.extent_m = {0.2, 0.0, 0.2};
+  EXPECT_FALSE(c.valid()) << "an extent of zero on one axis only";
+  c.extent_m = {0.2, 0.2, 0.2};
+  EXPECT_TRUE(c.valid());
+}
+
 TEST(Obstacle, MotionModels) {
   const Obstacle moving(column({1.75, 1.5, 1.5}, {-0.1, 0, 0}));
   EXPECT_LT((moving.sample(10).pos_W_m - Eigen::Vector3d(0.75, 1.5, 1.5)).norm(), 1e-12);
@@ -153,7 +188,7 @@ TEST(Obstacle, BadYamlNamesKeyAndReason) {
 // ---- the field V_ob
 
 TEST(Field, PointsAwayFromTheObstacle) {
-  const LfcGenerator g(default_lfc());
+  const LfcGenerator g(default_lfc(), kBody);
   const ObstacleState o = column({0, 0, 1});
   const TrajectorySample leader = at_rest({0, 0, 1});
   for (double ang = 0.0; ang < 6.28; ang += 0.3) {
@@ -161,13 +196,13 @@ TEST(Field, PointsAwayFromTheObstacle) {
     const ObstacleState obs[1] = {o};
     const Eigen::Vector3d v = g.field(p, leader, obs);
     EXPECT_GT(v.dot(p - o.pos_W_m), 0.0) << "angle " << ang;
-    EXPECT_NEAR(v.z(), 0.0, 1e-12);  // a_z = 0 by default, and beside a column the field is horizontal
+    EXPECT_NEAR(v.z(), 0.0, 1e-12);  // beside an unbounded column the field is horizontal
   }
 }
 
 TEST(Field, IsExactlyZeroFarAway) {
   const LfcConfig c = default_lfc();
-  const LfcGenerator g(c);
+  const LfcGenerator g(c, kBody);
   const ObstacleState obs[1] = {column({0, 0, 1}, {0.3, 0, 0})};
   // Beyond cutoff_sigmas standard deviations from the surface.
   const double sigma = (0.75 - 0.35) / c.zone_sigmas;
@@ -181,7 +216,7 @@ TEST(Field, IsContinuousAcrossTheCentreAndTheLineOfApproach) {
   // An obstacle approaching along -x toward a hover point: the line of approach is y = 0 and the
   // radial field is degenerate on it and at the centre. Walk p across both on a fine grid and
   // bound the jump between neighbours.
-  const LfcGenerator g(default_lfc());
+  const LfcGenerator g(default_lfc(), kBody);
   const ObstacleState obs[1] = {column({0, 0, 1}, {-0.5, 0, 0})};
   const TrajectorySample leader = at_rest({-1, 0, 1});
   const double h = 1e-3;
@@ -200,26 +235,100 @@ TEST(Field, IsContinuousAcrossTheCentreAndTheLineOfApproach) {
 }
 
 TEST(Field, TieBreakAtTheCentreAndOnTheLineOfApproach) {
-  const LfcGenerator g(default_lfc());
-  // Obstacle moving -x: approach direction w = -x, lateral l = z x w = -y.
+  const LfcGenerator g(default_lfc(), kBody);
+  // Obstacle moving -x toward a hovering leader: approach direction w = -x, lateral l = z x w =
+  // -y, turned to the preferred side, which for a hovering leader is +y.
   const ObstacleState obs[1] = {column({0, 0, 1}, {-0.5, 0, 0})};
   const TrajectorySample leader = at_rest({-1, 0, 1});
   const Eigen::Vector3d at_centre = g.field({0, 0, 1}, leader, obs);
   EXPECT_GT(at_centre.norm(), 0.5);  // well defined, not zero
-  EXPECT_LT(at_centre.y(), 0.0);     // the documented side: +l = -y
+  EXPECT_GT(at_centre.y(), 0.0);     // the documented side: +y for a hovering leader
   const Eigen::Vector3d on_line = g.field({-0.6, 0, 1}, leader, obs);
   EXPECT_LT(on_line.x(), 0.0);  // pushed ahead of the obstacle
-  EXPECT_LT(on_line.y(), 0.0);  // and sideways, to the tie-break side
-  // Off the line the vehicle keeps its own side.
+  EXPECT_GT(on_line.y(), 0.0);  // and sideways, to the tie-break side
+  // Off the line the vehicle keeps its own side, on either side.
   EXPECT_GT(g.field({-0.6, 0.1, 1}, leader, obs).y(), 0.0);
+  EXPECT_LT(g.field({-0.6, -0.1, 1}, leader, obs).y(), 0.0);
+  // A moving leader prefers its left: leader flying +x, the tie goes to +y; flying -x, to -y.
+  TrajectorySample east = leader;
+  east.vel_W_mps = {0.3, 0, 0};
+  TrajectorySample west = leader;
+  west.vel_W_mps = {-0.3, 0, 0};
+  const ObstacleState still[1] = {column({0, 0, 1})};
+  EXPECT_GT(g.field({-0.6, 0, 1}, east, still).y(), 0.0);
+  EXPECT_LT(g.field({0.6, 0, 1}, west, still).y(), 0.0);
 }
 
-TEST(Field, StaticObstacleAndStaticLeaderStillHaveADirection) {
-  const LfcGenerator g(default_lfc());
+TEST(Field, SymmetricObstaclesAgreeOnOneSideInsteadOfCancelling) {
+  // Two columns converging from +x and -x on a hovering leader: per obstacle, their tie-breaks
+  // pointed to opposite sides and the field was exactly zero between them. Decided together,
+  // both push to the same side.
+  const LfcGenerator g(default_lfc(), kBody);
+  const ObstacleState obs[2] = {column({-0.7, 0, 1}, {0.1, 0, 0}), column({0.7, 0, 1}, {-0.1, 0, 0})};
+  const Eigen::Vector3d v = g.field({0, 0, 1}, at_rest({0, 0, 1}), obs);
+  EXPECT_NEAR(v.x(), 0.0, 1e-12);  // the radial parts still cancel, by symmetry
+  EXPECT_GT(v.y(), 0.2);            // but the lateral part does not: out of the pinch, to +y
+  // Mirrored the same way, in the same order or the other: the answer is the same.
+  const ObstacleState swapped[2] = {obs[1], obs[0]};
+  EXPECT_LT((g.field({0, 0, 1}, at_rest({0, 0, 1}), swapped) - v).norm(), 1e-12);
+}
+
+TEST(Field, VerticalAvoidanceAboveAndBelow) {
+  // a_z is on by default: a sphere above the path pushes down, a table below pushes up.
+  const LfcGenerator g(default_lfc(), kBody);
+  ObstacleState ball = column({0, 0, 2.0});
+  ball.shape = Shape::sphere;
+  ball.radius_m = 0.2;
+  ball.zone_radius_m = 0.8;
+  const ObstacleState above[1] = {ball};
+  EXPECT_LT(g.field({0, 0, 1.5}, at_rest({0, 0, 1.5}), above).z(), -0.5);
+  ObstacleState table = column({0, 0, 0.5});
+  table.radius_m = 0.6;
+  table.zone_radius_m = 1.0;
+  table.half_height_m = 0.5;  // top at 1.0 m
+  const ObstacleState below[1] = {table};
+  const Eigen::Vector3d up = g.field({0.1, 0, 1.3}, at_rest({0.1, 0, 1.3}), below);
+  EXPECT_GT(up.z(), 0.5);
+}
+
+TEST(Field, PerObstacleGainAndExtentAreUsed) {
+  const LfcGenerator g(default_lfc(), kBody);
+  ObstacleState o = column({0, 0, 1});
+  const ObstacleState plain[1] = {o};
+  const Eigen::Vector3d p(0.55, 0.0, 1.0);
+  const double v_default = g.field(p, at_rest({0, 0, 1}), plain).x();
+  o.gain_mps = {1.0, 1.0, 1.0};
+  const ObstacleState weak[1] = {o};
+  EXPECT_NEAR(g.field(p, at_rest({0, 0, 1}), weak).x(), v_default / 6.0, 1e-9);  // a 6 -> 1 m/s
+  o.gain_mps.setZero();
+  o.extent_m = {0.02, 0.02, 0.02};  // a narrow zone: nothing left 0.2 m from the surface
+  const ObstacleState narrow[1] = {o};
+  EXPECT_EQ(g.field(p, at_rest({0, 0, 1}), narrow), Eigen::Vector3d::Zero());
+}
+
+TEST(Field, StaticObstacleAndStaticLeaderGiveARadialField) {
+  // Nothing moves relative to the leader: no passing side, the field points straight away (so
+  // a reference held off by it rests instead of circling the obstacle).
+  const LfcGenerator g(default_lfc(), kBody);
   const ObstacleState obs[1] = {column({0, 0, 1})};
-  const Eigen::Vector3d v = g.field({0, 0, 1}, at_rest({0, 0, 1}), obs);  // everything coincides
+  const Eigen::Vector3d v = g.field({0.5, 0.2, 1}, at_rest({0.3, 0.1, 1}), obs);
   EXPECT_GT(v.norm(), 0.5);
-  EXPECT_TRUE(v.allFinite());
+  EXPECT_NEAR(v.normalized().dot(Eigen::Vector3d(0.5, 0.2, 0).normalized()), 1.0, 1e-12);
+}
+
+TEST(LfcGenerator, AReferenceOnAStaticObstacleStillHasAWayOut) {
+  // Everything coincides (reference, leader and obstacle centre): the field has no direction
+  // there, the keep-out barrier does (the preferred side, +y for a hovering leader).
+  LfcGenerator g(default_lfc(), kBody);
+  g.reset({0, 0, 1});
+  const ObstacleState obs[1] = {column({0, 0, 1})};
+  ASSERT_EQ(g.step(at_rest({0, 0, 1}), {{0, 0, 1}, Eigen::Vector3d::Zero()}, obs, 0.01), Status::ok);
+  EXPECT_EQ(g.state().barrier_active, 1u);
+  for (int k = 0; k < 19; ++k) {  // 0.2 s: the rate has had time to build up (max_ref_accel_mps2 5)
+    ASSERT_EQ(g.step(at_rest({0, 0, 1}), {g.output().pos_W_m, g.output().vel_W_mps}, obs, 0.01), Status::ok);
+  }
+  EXPECT_TRUE(g.output().vel_W_mps.allFinite());
+  EXPECT_GT(g.output().vel_W_mps.y(), 0.5);
 }
 
 // ---- the generator
@@ -227,7 +336,7 @@ TEST(Field, StaticObstacleAndStaticLeaderStillHaveADirection) {
 TEST(LfcGenerator, ConvergesToTheLeaderWithoutObstacles) {
   // GIVEN the reference starting 1 m away from a circling leader, and a vehicle that follows r
   // exactly, THEN r converges to the leader and moves with it.
-  LfcGenerator g(default_lfc());
+  LfcGenerator g(default_lfc(), kBody);
   const Trajectory c = Trajectory::circle({0, 0, 1.5}, 1.75, 0.03, 0.0);
   g.reset({0.75, 0, 1.5});
   VehicleSample v{{0.75, 0, 1.5}, Eigen::Vector3d::Zero()};
@@ -252,7 +361,7 @@ TEST(LfcGenerator, SignsOfEachTerm) {
   auto rate = [&](const std::function<void(LfcConfig&)>& set) {
     LfcConfig c = base;
     set(c);
-    LfcGenerator g(c);
+    LfcGenerator g(c, kBody);
     g.reset(Eigen::Vector3d::Zero());
     EXPECT_EQ(g.step(leader, vehicle, {}, 0.01), Status::ok);
     return g.output().vel_W_mps;
@@ -265,18 +374,174 @@ TEST(LfcGenerator, SignsOfEachTerm) {
 TEST(LfcGenerator, ObstacleMovesTheReferenceAwayAndSpeedIsSaturated) {
   LfcConfig c = default_lfc();
   c.max_ref_speed_mps = 0.5;
-  LfcGenerator g(c);
+  LfcGenerator g(c, kBody);
   g.reset({0, 0, 1});
   const ObstacleState obs[1] = {column({0.5, 0.05, 1})};
-  ASSERT_EQ(g.step(at_rest({0, 0, 1}), {{0, 0, 1}, Eigen::Vector3d::Zero()}, obs, 0.01), Status::ok);
+  for (int k = 0; k < 20; ++k) {  // 0.2 s: enough for the rate to reach 0.5 m/s at 5 m/s^2
+    ASSERT_EQ(g.step(at_rest({0, 0, 1}), {g.output().pos_W_m, g.output().vel_W_mps}, obs, 0.01), Status::ok);
+  }
   EXPECT_LT(g.output().vel_W_mps.x(), 0.0);
   EXPECT_NEAR(g.output().vel_W_mps.norm(), 0.5, 1e-12);
   EXPECT_GT(g.state().max_field, 0.0);
   EXPECT_EQ(g.state().active_obstacles, 1u);
 }
 
+TEST(LfcGenerator, TheRateChangesNoFasterThanTheAccelerationLimitAndIsFedForward) {
+  // GIVEN a reference at rest on a leader that moves at 1 m/s from the start, THEN the rate
+  // starts at zero (engaging is bumpless), grows by at most max_ref_accel_mps2 * dt per step, and
+  // the acceleration fed forward converges on that of the rate.
+  const LfcConfig c = default_lfc();
+  LfcGenerator g(c, kBody);
+  g.reset({0, 0, 1});
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();
+  TrajectorySample leader = at_rest({0, 0, 1});
+  leader.vel_W_mps = {1, 0, 0};
+  constexpr int kSteps = 15;  // 0.15 s: 0.75 m/s at 5 m/s^2, short of the 1 m/s the law asks for
+  for (int k = 0; k < kSteps; ++k) {
+    leader.pos_W_m.x() = 0.01 * k;
+    ASSERT_EQ(g.step(leader, {g.output().pos_W_m, g.output().vel_W_mps}, {}, 0.01), Status::ok);
+    const Eigen::Vector3d now = g.output().vel_W_mps;
+    EXPECT_LE((now - before).norm(), c.max_ref_accel_mps2 * 0.01 + 1e-12) << "step " << k;
+    before = now;
+  }
+  EXPECT_NEAR(g.output().vel_W_mps.x(), kSteps * c.max_ref_accel_mps2 * 0.01, 1e-9) << "limited all along";
+  EXPECT_NEAR(g.output().acc_W_mps2.x(), c.max_ref_accel_mps2, 0.1 * c.max_ref_accel_mps2);
+  EXPECT_LT(g.output().acc_W_mps2.tail<2>().norm(), 1e-9);
+}
+
+// Flies the generator alone for `seconds` at 100 Hz, the vehicle following the reference exactly
+// (the position loop's part is the scenario tests'). Obstacles and the leader are functions of t.
+struct Flight {
+  double min_keep_out_clearance_m = 1e9;  // min over steps of clearance(r) - keep-out
+  double max_speed_mps = 0.0;
+  std::vector<Eigen::Vector3d> refs;  // one per step
+  std::size_t overrun_steps = 0;
+};
+
+Flight fly(LfcGenerator& g, const std::function<TrajectorySample(double)>& leader,
+           const std::function<std::vector<ObstacleState>(double)>& obstacles, double seconds, Eigen::Vector3d start) {
+  Flight f;
+  g.reset(start);
+  VehicleSample v{start, Eigen::Vector3d::Zero()};
+  for (int k = 0; k * 0.01 < seconds; ++k) {
+    const double t = k * 0.01;
+    const std::vector<ObstacleState> obs = obstacles(t);
+    EXPECT_EQ(g.step(leader(t), v, obs, 0.01), Status::ok);
+    v = {g.output().pos_W_m, g.output().vel_W_mps};
+    for (const ObstacleState& o : obs) {
+      f.min_keep_out_clearance_m = std::min(f.min_keep_out_clearance_m, o.clearance_m(v.pos_W_m) - g.keep_out_m());
+    }
+    f.max_speed_mps = std::max(f.max_speed_mps, v.vel_W_mps.norm());
+    if (g.state().overrun_obstacles > 0) ++f.overrun_steps;
+    f.refs.push_back(v.pos_W_m);
+  }
+  return f;
+}
+
+TEST(LfcGenerator, AConvergingPairPushesTheReferenceOutOfThePinch) {
+  // Two columns converging at 0.1 m/s from +x and -x on a hovering leader: they meet at its
+  // position at t = 10 s. The reference leaves sideways and keeps its keep-out from both.
+  LfcGenerator g(default_lfc(), kBody);
+  const Flight f = fly(
+      g, [](double) { return at_rest({0, 0, 1}); },
+      [](double t) {
+        return std::vector<ObstacleState>{column({-1.0 + 0.1 * t, 0, 1}, {0.1, 0, 0}),
+                                          column({1.0 - 0.1 * t, 0, 1}, {-0.1, 0, 0})};
+      },
+      20.0, {0, 0, 1});
+  EXPECT_GE(f.min_keep_out_clearance_m, -0.005);
+  EXPECT_GT(f.refs[1000].y(), 0.3);  // out to the preferred side (+y for a hovering leader)
+  EXPECT_EQ(f.overrun_steps, 0u);
+}
+
+TEST(LfcGenerator, APassageNarrowerThanTheVehicleIsClosed) {
+  // Two columns whose surfaces are 0.40 m apart (the keep-out needs 2 x 0.38 m), the leader flying
+  // straight between them at 0.3 m/s and on: the reference holds before the gap instead of being
+  // pulled through, however far the leader gets.
+  LfcGenerator g(default_lfc(), kBody);
+  const std::vector<ObstacleState> gate = {column({0, -0.55, 1}), column({0, 0.55, 1})};
+  const Flight f = fly(
+      g,
+      [](double t) {
+        TrajectorySample s;
+        s.pos_W_m = {-2.0 + 0.3 * t, 0, 1};
+        s.vel_W_mps = {0.3, 0, 0};
+        return s;
+      },
+      [&](double) { return gate; }, 40.0, {-2, 0, 1});
+  EXPECT_GE(f.min_keep_out_clearance_m, -0.005);
+  double max_x = -1e9;
+  for (const Eigen::Vector3d& r : f.refs) max_x = std::max(max_x, r.x());
+  EXPECT_LT(max_x, 0.0) << "the reference went through the gap";
+  // The leader's pull is bounded: held off, the reference does not creep toward the gap.
+  EXPECT_LT((f.refs.back() - f.refs[f.refs.size() - 500]).norm(), 0.01);
+}
+
+TEST(LfcGenerator, ALeaderInsideAZoneGivesAReferenceThatRestsOutside) {
+  // Hover point inside the detection zone of a wide column (0.2 m from its surface): the
+  // reference settles (no oscillation) outside the keep-out and stays there.
+  LfcGenerator g(default_lfc(), kBody);
+  ObstacleState wide = column({0, 0, 1});
+  wide.radius_m = 0.8;
+  wide.zone_radius_m = 1.2;
+  const Flight f = fly(
+      g, [](double) { return at_rest({1.0, 0.05, 1}); }, [&](double) { return std::vector<ObstacleState>{wide}; },
+      20.0, {1.0, 0.05, 1});
+  // It starts inside the keep-out (on the leader), leaves it and, over the last 10 s, stays
+  // outside and moves less than 1 mm.
+  double spread = 0.0;
+  for (std::size_t k = f.refs.size() - 1000; k < f.refs.size(); ++k) {
+    spread = std::max(spread, (f.refs[k] - f.refs.back()).norm());
+    EXPECT_GE(wide.clearance_m(f.refs[k]) - g.keep_out_m(), -0.005) << "step " << k;
+  }
+  EXPECT_LT(spread, 1e-3);
+  // And it rests near the zone's boundary, not far beyond it.
+  EXPECT_LT(wide.clearance_m(f.refs.back()), wide.zone_radius_m - wide.radius_m + 0.1);
+}
+
+TEST(LfcGenerator, TheKeepOutHoldsAgainstAnObstacleFromBehind) {
+  // A column overtaking a hovering leader at 0.9 m/s (it passes right through the hover point):
+  // the barrier brakes and moves the reference before the field alone could.
+  LfcGenerator g(default_lfc(), kBody);
+  const Flight f = fly(
+      g, [](double) { return at_rest({0, 0, 1}); },
+      [](double t) { return std::vector<ObstacleState>{column({-3.0 + 0.9 * t, 0.02, 1}, {0.9, 0, 0})}; }, 8.0,
+      {0, 0, 1});
+  EXPECT_GE(f.min_keep_out_clearance_m, -0.005);
+  EXPECT_LE(f.max_speed_mps, default_lfc().max_ref_speed_mps + 1e-9);
+  EXPECT_EQ(f.overrun_steps, 0u);
+}
+
+TEST(LfcGenerator, AnObstacleFasterThanTheReferenceIsReportedAsOverrun) {
+  LfcGenerator g(default_lfc(), kBody);
+  const Flight f = fly(
+      g, [](double) { return at_rest({0, 0, 1}); },
+      [](double t) { return std::vector<ObstacleState>{column({-6.0 + 6.0 * t, 0.0, 1}, {6.0, 0, 0})}; }, 2.0,
+      {0, 0, 1});
+  EXPECT_GT(f.overrun_steps, 0u);
+  EXPECT_LE(f.max_speed_mps, default_lfc().max_ref_speed_mps + 1e-9);  // still bounded
+}
+
+TEST(LfcGenerator, ConsensusTermHoldsTheReferenceBackWhenTheVehicleLags) {
+  // The paper's K_P "position consensus": with the vehicle stuck (a blocked or saturated
+  // vehicle), the reference settles between the leader and the vehicle at K_P / (K_CL + K_P) of
+  // the way back, and without K_P on the leader.
+  auto settle = [](double k_p) {
+    LfcConfig c = default_lfc();
+    c.k_p.setConstant(k_p);
+    c.k_d.setZero();
+    LfcGenerator g(c, kBody);
+    g.reset({0, 0, 1});
+    const VehicleSample stuck{{0, 0, 1}, Eigen::Vector3d::Zero()};
+    for (int k = 0; k < 3000; ++k) EXPECT_EQ(g.step(at_rest({0.5, 0, 1}), stuck, {}, 0.01), Status::ok);
+    return g.output().pos_W_m.x();
+  };
+  EXPECT_NEAR(settle(0.0), 0.5, 1e-6);
+  EXPECT_NEAR(settle(2.5), 0.25, 1e-6);  // K_P = K_CL: half way
+}
+
 TEST(LfcGenerator, NanInputsAreRejectedAndOutputHeld) {
-  LfcGenerator g(default_lfc());
+  LfcGenerator g(default_lfc(), kBody);
   g.reset({0, 0, 1});
   const TrajectorySample leader = at_rest({0.1, 0, 1});
   const VehicleSample vs{{0, 0, 1}, Eigen::Vector3d::Zero()};
@@ -298,7 +563,7 @@ TEST(LfcGenerator, NanInputsAreRejectedAndOutputHeld) {
 }
 
 TEST(LfcGenerator, StepMakesNoAllocationWithAThousandObstacles) {
-  LfcGenerator g(default_lfc());
+  LfcGenerator g(default_lfc(), kBody);
   std::vector<ObstacleState> obs;
   for (int i = 0; i < 1000; ++i) obs.push_back(column({0.3 * (i % 40) - 6, 0.3 * (i / 40) - 4, 1}, {0.1, 0, 0}));
   g.reset({0, 0, 1});
@@ -315,7 +580,7 @@ TEST(LfcGenerator, StepMakesNoAllocationWithAThousandObstacles) {
 TEST(LfcGenerator, ObstaclesBeyondCapacityAreCounted) {
   LfcConfig c = default_lfc();
   c.max_obstacles = 2;
-  LfcGenerator g(c);
+  LfcGenerator g(c, kBody);
   const std::vector<ObstacleState> obs(5, column({5, 5, 1}));
   ASSERT_EQ(g.step(at_rest({0, 0, 1}), {{0, 0, 1}, Eigen::Vector3d::Zero()}, obs, 0.01), Status::ok);
   EXPECT_EQ(g.state().obstacles_ignored, 3u);
@@ -328,7 +593,7 @@ TEST(LfcConfig, BadValueNamesKeyAndRange) {
   EXPECT_EQ(error_of([&] { (void)LfcConfig::from_section(u); }), "g.yaml:1: k_obs: unknown key");
   LfcConfig c;
   c.zone_sigmas = 0.1;
-  EXPECT_EQ(error_of([&] { LfcGenerator g(c); }), "lfc: zone_sigmas: 0.1 is out of range [0.5, 10]");
+  EXPECT_EQ(error_of([&] { LfcGenerator g(c, kBody); }), "lfc: zone_sigmas: 0.1 is out of range [0.5, 10]");
 }
 
 // The edge from lfc's obstacle value (as rt/lfc/obstacles delivers it): a sphere must arrive
@@ -351,6 +616,13 @@ TEST(ObstacleEdge, SpheresAndCylindersFromTheValueFormAreValid) {
   EXPECT_EQ(cyl.shape, Shape::cylinder);
   EXPECT_DOUBLE_EQ(cyl.half_height_m, 1.0);
   EXPECT_DOUBLE_EQ(cyl.zone_radius_m, 0.6);
+  // The IDL's per-obstacle zone gain and extent reach the generator.
+  v.zone_gain_mps = {2.0, 3.0, 1.0};
+  v.zone_extent_m = {0.1, 0.2, 0.3};
+  const ObstacleState tuned = ObstacleState::from(v);
+  EXPECT_EQ(tuned.gain_mps, Eigen::Vector3d(2.0, 3.0, 1.0));
+  EXPECT_EQ(tuned.extent_m, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_TRUE(tuned.valid());
 }
 
 }  // namespace

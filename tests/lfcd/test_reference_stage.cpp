@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -49,6 +50,18 @@ class ReferenceStageTest : public ::testing::Test {
   ReferenceOutputs send(dds::CommandKind kind, std::uint32_t id) {
     const dds::CommandRequest r = command(kind, id);
     return step(std::span<const dds::CommandRequest>(&r, 1));
+  }
+
+  /// Arm (id 1), take off (id 2) and climb with perfect tracking until HOLD.
+  void climb_to_hold() {
+    ASSERT_TRUE(send(dds::CommandKind::Arm, 1).answers[0].accepted);
+    ASSERT_TRUE(send(dds::CommandKind::Takeoff, 2).answers[0].accepted);
+    for (int i = 0; i < 1000; ++i) {
+      const ReferenceOutputs o = step();
+      pos = o.reference.pos_W_m;
+      if (o.reference.state == flight::State::kHold) return;
+    }
+    FAIL() << "no HOLD after 10 s of take-off";
   }
 
   DaemonConfig cfg;
@@ -123,13 +136,7 @@ TEST_F(ReferenceStageTest, TakeoffClimbsAtTheTakeoffSpeedToTheTakeoffHeightThenH
 }
 
 TEST_F(ReferenceStageTest, LandDescendsAtTheLandSpeed) {
-  ASSERT_TRUE(send(dds::CommandKind::Arm, 1).answers[0].accepted);
-  ASSERT_TRUE(send(dds::CommandKind::Takeoff, 2).answers[0].accepted);
-  for (int i = 0; i < 1000; ++i) {
-    const ReferenceOutputs o = step();
-    pos = o.reference.pos_W_m;
-    if (o.reference.state == flight::State::kHold) break;
-  }
+  ASSERT_NO_FATAL_FAILURE(climb_to_hold());
   ASSERT_TRUE(send(dds::CommandKind::Land, 3).answers[0].accepted);
   double z = step().reference.pos_W_m[2];
   for (int i = 0; i < 20; ++i) {
@@ -142,13 +149,7 @@ TEST_F(ReferenceStageTest, LandDescendsAtTheLandSpeed) {
 }
 
 TEST_F(ReferenceStageTest, MissionFollowsTheLeaderAndAnObstacleNearTheVehicleActsThroughTheField) {
-  ASSERT_TRUE(send(dds::CommandKind::Arm, 1).answers[0].accepted);
-  ASSERT_TRUE(send(dds::CommandKind::Takeoff, 2).answers[0].accepted);
-  for (int i = 0; i < 1000; ++i) {
-    const ReferenceOutputs o = step();
-    pos = o.reference.pos_W_m;
-    if (o.reference.state == flight::State::kHold) break;
-  }
+  ASSERT_NO_FATAL_FAILURE(climb_to_hold());
   ASSERT_TRUE(send(dds::CommandKind::StartTrajectory, 3).answers[0].accepted);
   // No obstacle: V_ob is zero, the ideal is the mission's leader, metrics are handed on.
   std::uint64_t samples = 0;
@@ -178,6 +179,40 @@ TEST_F(ReferenceStageTest, MissionFollowsTheLeaderAndAnObstacleNearTheVehicleAct
   const ReferenceOutputs bad = step();
   EXPECT_EQ(bad.reference.obstacles_in_zone, 0u);
   EXPECT_DOUBLE_EQ(bad.reference.obstacle_vel_W_mps[0], 0.0);
+}
+
+TEST_F(ReferenceStageTest, AnObstacleFasterThanTheReferenceIsReportedOncePerEncounterAndCounted) {
+  ASSERT_NO_FATAL_FAILURE(climb_to_hold());
+  ASSERT_TRUE(send(dds::CommandKind::StartTrajectory, 3).answers[0].accepted);
+  for (int i = 0; i < 20; ++i) pos = step().reference.pos_W_m;
+  // A sphere rushing at the vehicle along -x at 8 m/s (max_ref_speed_mps is 3): no rate of the
+  // reference keeps its keep-out once it is close.
+  obstacles.count = 1;
+  obstacles.items[0].shape = ObstacleShape::Sphere;
+  obstacles.items[0].radius_m = 0.1;
+  obstacles.items[0].detection_radius_m = 0.6;
+  obstacles.items[0].vel_W_mps = {-8.0, 0.0, 0.0};
+  std::uint32_t most = 0, events = 0;
+  MissionMetrics metrics;
+  for (int i = 0; i < 30; ++i) {
+    const double x = pos[0] + 1.2 - 0.08 * i;  // 8 m/s at 100 Hz
+    obstacles.items[0].pos_W_m = {x, pos[1], pos[2]};
+    const ReferenceOutputs o = step();
+    pos = o.reference.pos_W_m;
+    most = std::max(most, o.reference.obstacles_overrun);
+    events = o.reference.overrun_events;
+    ASSERT_NE(o.metrics, nullptr);
+    metrics = *o.metrics;
+  }
+  EXPECT_EQ(most, 1u);
+  EXPECT_EQ(events, 1u) << "one encounter, one event";
+  EXPECT_GT(metrics.overrun_steps, 0u);
+  EXPECT_GE(metrics.barrier_steps, metrics.overrun_steps);
+  // Gone: nothing overrun any more, the event count stays.
+  obstacles.count = 0;
+  const ReferenceOutputs after = step();
+  EXPECT_EQ(after.reference.obstacles_overrun, 0u);
+  EXPECT_EQ(after.reference.overrun_events, 1u);
 }
 
 TEST_F(ReferenceStageTest, MocapOlderThanTheStaleLimitIsNotFresh) {

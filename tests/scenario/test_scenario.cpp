@@ -66,6 +66,96 @@ INSTANTIATE_TEST_SUITE_P(Extra, Targets,
                                            "tests/scenario/scenarios/two_obstacles.yaml",
                                            "tests/scenario/scenarios/fast_obstacle.yaml"));
 
+// Issue 13's classes: safe, back, within the tilt limit and without a sustained swing.
+void expect_smooth(const Summary& s) {
+  EXPECT_LE(s.max_tilt_deg, 30.0) << s.name;
+  EXPECT_LT(s.swing_m, 0.01) << s.name;
+  EXPECT_EQ(s.overrun_steps, 0u) << s.name;
+}
+
+class Classes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Classes, SafeBackWithin30DegAndNoSwing) {
+  const Summary s = run(GetParam());
+  expect_safe_and_back(s);
+  expect_smooth(s);
+}
+
+INSTANTIATE_TEST_SUITE_P(Geometry, Classes,
+                         ::testing::Values("config/scenarios/converging_pair.yaml",
+                                           "config/scenarios/overtaken_from_behind.yaml",
+                                           "config/scenarios/lemniscate_through_column.yaml",
+                                           "config/scenarios/sphere_above_path.yaml",
+                                           "config/scenarios/box_below_path.yaml",
+                                           "config/scenarios/second_interaction.yaml"));
+
+// A leader that stays inside a zone: the vehicle rests outside the keep-out, still.
+class StaysInZone : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StaysInZone, RestsOutsideTheKeepOutWithoutSwinging) {
+  const Summary s = run(GetParam());
+  EXPECT_FALSE(s.collision) << s.name;
+  EXPECT_GE(s.min_clearance_m, 0.20) << s.name;
+  EXPECT_TRUE(s.finite) << s.name;
+  expect_smooth(s);
+}
+
+INSTANTIATE_TEST_SUITE_P(Geometry, StaysInZone,
+                         ::testing::Values("config/scenarios/hover_in_wide_zone.yaml",
+                                           "config/scenarios/hover_above_table.yaml"));
+
+// Column `name` of trajectory.csv, one value per row.
+std::vector<double> csv_column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::size_t col = 0, k = 0;
+  for (std::size_t start = 0;; ++k) {
+    const std::size_t end = line.find(',', start);
+    if (line.substr(start, end - start) == name) col = k;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < col; ++i) start = line.find(',', start) + 1;
+    out.push_back(std::stod(line.substr(start, line.find(',', start) - start)));
+  }
+  return out;
+}
+
+TEST(Scenario, ANarrowGapIsClosedAndTheVehicleHoldsBeforeIt) {
+  std::string csv;
+  const Summary s = run("config/scenarios/narrow_gap.yaml", &csv);
+  EXPECT_FALSE(s.collision);
+  EXPECT_GE(s.min_clearance_m, 0.20);
+  expect_smooth(s);
+  const std::vector<double> x = csv_column(csv, "x_m");
+  ASSERT_GT(x.size(), 100u);
+  double max_x = -1e9;
+  for (double v : x) max_x = std::max(max_x, v);
+  EXPECT_LT(max_x, 0.0) << "the vehicle went through the gate";
+}
+
+TEST(Scenario, SecondInteractionGetsAheadOfTheLeader) {
+  // The paper's second interaction: the obstacle from behind makes the reference lead the
+  // leader (along its direction of travel) instead of lagging it.
+  std::string csv;
+  (void)run("config/scenarios/second_interaction.yaml", &csv);
+  const std::vector<double> lx = csv_column(csv, "ideal_x_m"), ly = csv_column(csv, "ideal_y_m");
+  const std::vector<double> rx = csv_column(csv, "ref_x_m"), ry = csv_column(csv, "ref_y_m");
+  double lead = 0.0, lag = 0.0;
+  for (std::size_t k = 0; k < lx.size(); ++k) {
+    const double angle = std::atan2(ly[k], lx[k]);  // leader on the circle, travelling CCW
+    const double along = -(rx[k] - lx[k]) * std::sin(angle) + (ry[k] - ly[k]) * std::cos(angle);
+    lead = std::max(lead, along);
+    lag = std::min(lag, along);
+  }
+  EXPECT_GT(lead, 0.15);
+  EXPECT_GT(lead, -lag) << "the reference fell behind more than it got ahead";
+}
+
 TEST(Scenario, CircleWithoutObstaclesTracksWithin2cmRms) {
   const Summary s = run("tests/scenario/scenarios/circle_no_obstacle.yaml");
   EXPECT_LE(s.rms_tracking_error_m, 0.02);
@@ -73,11 +163,29 @@ TEST(Scenario, CircleWithoutObstaclesTracksWithin2cmRms) {
   EXPECT_EQ(s.zone_exit_time_s, -1.0);
 }
 
+TEST(Scenario, AnObstacleNoZoneCanServeIsRefusedAtLoad) {
+  EXPECT_EQ(error_of([] { (void)Scenario::load(kRoot + "/tests/scenario/scenarios/unavoidable.yaml"); }),
+            kRoot + "/tests/scenario/scenarios/unavoidable.yaml:8: obstacles[0].velocity_mps: passes the leader at "
+                    "10.00 m/s at t = 2.90 s, faster than the reference may move (lfc.max_ref_speed_mps 3.00): no "
+                    "zone can get the vehicle out of its way");
+}
+
 TEST(Scenario, UnavoidableObstacleReportsCollisionAndStaysFinite) {
-  const Summary s = run("tests/scenario/scenarios/unavoidable.yaml");
+  // Built in code past the load check: the runner and the chain must still report the
+  // collision and stay finite.
+  Scenario sc = Scenario::load(kRoot + "/config/scenarios/hover_moving_obstacle.yaml");
+  lfc::guidance::ObstacleState o = sc.obstacles[0].sample(0.0);
+  o.pos_W_m = {30.0, 0.0, 1.5};
+  o.vel_W_mps = {-10.0, 0.0, 0.0};
+  sc.obstacles = {lfc::guidance::Obstacle(o)};
+  sc.duration_s = 8.0;
+  ASSERT_TRUE(sc.unservable().has_value());
+  Runner runner(sc);
+  const Summary s = runner.run(nullptr);
   EXPECT_TRUE(s.collision);
   EXPECT_LT(s.min_clearance_m, s.body_radius_m);
   EXPECT_TRUE(s.finite);
+  EXPECT_GT(s.overrun_steps, 0u);
   EXPECT_EQ(lfc::scenario::to_json(s).find("nan"), std::string::npos);
 }
 
@@ -105,7 +213,7 @@ TEST(Scenario, NanAnywhereNeverReachesTheMotors) {
   // the stage that sees it rejects it and holds its output, the later stages run on that held
   // value, so the motor commands stay finite and next to those of the last valid cycle.
   const Scenario sc = Scenario::load(kRoot + "/config/scenarios/hover_moving_obstacle.yaml");
-  lfc::guidance::LfcGenerator lfc(sc.gains.lfc);
+  lfc::guidance::LfcGenerator lfc(sc.gains.lfc, sc.vehicle.body_radius_m);
   lfc::control::PositionController pos(sc.gains.position, sc.vehicle);
   lfc::control::AttitudeController att(sc.gains.attitude, sc.vehicle);
   lfc::model::Mixer mixer(sc.vehicle);
@@ -231,15 +339,21 @@ TEST(Cli, BadArgumentsExitNonZeroWithAMessage) {
 
 TEST(Cli, WritesTheOutputFiles) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("lfc_scenario_test_" + std::to_string(::getpid()));
-  const Exec e = exec("--no-plots --scenario " + kRoot + "/tests/scenario/scenarios/unavoidable.yaml --out " + dir.string());
+  const Exec e = exec("--no-plots --scenario " + kRoot + "/tests/scenario/scenarios/head_on.yaml --out " + dir.string());
   EXPECT_EQ(e.code, 0) << e.output;
   for (const char* f : {"summary.json", "trajectory.csv", "obstacles.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   std::ifstream j(dir / "summary.json");
   const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("\"collision\": true"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"collision\": false"), std::string::npos) << text;
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AnUnservableScenarioExitsWithTheReason) {
+  const Exec e = exec("--no-plots --scenario " + kRoot + "/tests/scenario/scenarios/unavoidable.yaml --out /tmp/x");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.output.find("obstacles[0].velocity_mps: passes the leader at 10.00 m/s"), std::string::npos) << e.output;
 }
 
 }  // namespace

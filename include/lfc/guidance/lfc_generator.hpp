@@ -3,31 +3,44 @@
 // (paper eqs. (11)-(15)), the topmost layer: it turns the virtual leader (ideal reference) and
 // the obstacles into the reference r that the position controller follows.
 //
-// As implemented (per axis, gains are diagonal; docs/guidance.md maps each term to the paper):
+// As implemented (per axis, gains are diagonal; docs/guidance.md maps each term to the paper and
+// lists every departure from it with its reason):
 //   leader L (ideal reference), vehicle p, generator output r (the LFC reference)
 //   e_i = r - p            vehicle tracking error;  e_j = 0 (the virtual leader tracks ideally)
 //   E   = e_j - e_i = p - r,  dE/dt = v - dr/dt                                          (11)
 //   ê'  = (v_L + V_ob) - dr/dt   (the rate of the agent's reference, not the measured v) (13)
-//   dr/dt = K_S v_L + K_CL (L - r) + K_ob ê' + K_P E + K_D dE/dt                         (12)
+//   dr/dt = K_S v_L + P + K_ob ê' + K_P E + K_D dE/dt,   P = sat(K_CL (L - r), max_pull)  (12)
 //         solved for dr/dt, which appears on both sides:
-//   dr/dt = [K_S v_L + K_CL (L - r) + K_ob (v_L + V_ob) + K_P E + K_D v] / (1 + K_ob + K_D)
-//   then |dr/dt| <= max_ref_speed. (With the measured v in (13) the sampled loop has the factor
-//   -(K_ob - K_D)/(1 + K_D) on the previous rate and diverges for K_ob > 1 + 2 K_D when the
-//   vehicle follows closely; docs/guidance.md.)
-//   V_ob(p) = sum_m a (.) g_m(p) (n_m(p) + lambda_m(p) l_m)                               (14)
-//   g_m(p)  = exp(-|D_m(p)|^2 / (2 c_m^2)), D_m = p minus the nearest point of obstacle m's
-//             shape, c_m = (zone_radius - radius) / zone_sigmas; smoothly cut to 0 beyond
-//             cutoff_sigmas                                                                (15)
+//   u = [K_S v_L + P + K_ob (v_L + V_ob(r)) + K_P E + K_D v] / (1 + K_ob + K_D),  |u| <= max_ref_speed
+//   V_ob(q) = sum_m g_m(q) a_m (.) (n_m(q) + pass_m lambda_m(q) l_m)                  (14), (15)
+//   g_m(q)  = exp(-sum_i D_i^2 / (2 c_i^2)), D = q minus the nearest point of obstacle m's shape,
+//             c = the obstacle's zone extent (or (zone_radius - radius) / zone_sigmas); smoothly
+//             cut to 0 beyond cutoff_sigmas; a_m the obstacle's zone gain (or field_amplitude)
 //   n_m     = radial direction away from the obstacle axis/centre, d / sqrt(|d|^2 + core^2)
-//   l_m     = z x w_m: horizontal, perpendicular to the obstacle's approach direction w_m
-//             (obstacle velocity relative to the leader; for a slow one, the direction from
-//             the obstacle to the leader; for a leader on the obstacle, +x)
-//   lambda_m = lateral_gain * clamp((d . l_m + tie_break) / lateral_ramp, -1, 1)
-// The lateral term makes the vehicle pass on the side it is already on, and the tie_break
-// offset picks the +l side when it is exactly on the line of approach or at the centre, where
-// the radial term alone is degenerate. V_ob is continuous in p everywhere.
+//   l_m     = the horizontal side of obstacle m's path: z x w_m / |w_m| (w_m its velocity
+//             relative to the leader), turned to the preferred side s (left of the leader's
+//             motion; +y for a hovering leader) when it points away from it, so that symmetric
+//             obstacles push to the same side instead of cancelling
+//   lambda_m = lateral_gain * clamp((d_m . l_m + tie_break) / lateral_ramp, -1, 1)
+//   pass_m  = min(1, |w_m| / min_relative_speed): no passing side when nothing moves relative to
+//             the leader (the field is radial, a reference held off by it rests)
+//   then |u - previous dr/dt| <= max_ref_accel dt (a reference the vehicle can follow), then the
+//   barrier: for every obstacle, with h_m = clearance(r) - (body_radius + margin) and n the
+//   outward normal at r, u is corrected by the least change (the projection onto all the
+//   constraints together, Hildreth's dual iteration) that satisfies
+//       n . (u - v_m) >= -barrier_rate * h_m
+//   so the reference never enters the keep-out of any obstacle, approaches it at most at
+//   barrier_rate times the distance left (a first-order approach matched to the position loop),
+//   and a passage narrower than the keep-out on both sides is closed: the reference holds before
+//   it. The barrier may exceed the acceleration limit (safety first). dr/dt = u; r += dt u.
+// The field is evaluated at the reference r, not at the measured vehicle: evaluated at p it closes
+// a loop through the position loop whose gain (the field's gradient, 20-45 1/s) is far above that
+// loop's bandwidth (2 rad/s), and the reference oscillated whenever the leader stayed in a zone.
+// The vehicle still enters through E and dE/dt. V_ob is continuous in the evaluation point.
 // r is integrated with explicit Euler at the caller's dt_s; r starts at the vehicle position
-// (first step or reset()). The acceleration feed-forward passed on is the leader's.
+// (first step or reset()). The acceleration feed-forward passed on is the reference's own
+// (the change of dr/dt, low-passed over kAccelFilter_s, from zero at reset): it includes the
+// barrier's braking, which the position loop would otherwise follow late.
 //
 // Threading: one owner. step() is RT-safe: no allocation (per-obstacle log storage is sized at
 // construction by max_obstacles), no exceptions. Obstacles beyond max_obstacles are ignored and
@@ -48,6 +61,10 @@
 
 namespace lfc::guidance {
 
+/// Where V_ob is evaluated: at the reference (the default; docs/guidance.md says why) or at the
+/// measured vehicle as the paper writes it (kept to reproduce and compare).
+enum class FieldPoint : unsigned char { reference, vehicle };
+
 /// Defaults equal config/gains/default.yaml (the tuned set, docs/guidance.md).
 struct LfcConfig {
   Eigen::Vector3d k_s = Eigen::Vector3d::Ones();
@@ -55,7 +72,7 @@ struct LfcConfig {
   Eigen::Vector3d k_ob = Eigen::Vector3d::Constant(4.0);
   Eigen::Vector3d k_p = Eigen::Vector3d::Constant(0.2);
   Eigen::Vector3d k_d = Eigen::Vector3d::Constant(0.1);
-  Eigen::Vector3d field_amplitude_mps{6.0, 6.0, 0.0};  ///< a_x, a_y, a_z of (15)
+  Eigen::Vector3d field_amplitude_mps{6.0, 6.0, 6.0};  ///< a_x, a_y, a_z of (15)
   double zone_sigmas = 2.25;
   double cutoff_sigmas = 4.0;
   double lateral_gain = 1.5;
@@ -64,6 +81,11 @@ struct LfcConfig {
   double core_m = 0.05;
   double min_relative_speed_mps = 0.02;
   double max_ref_speed_mps = 3.0;
+  double max_pull_mps = 2.0;     ///< bound on |K_CL (L - r)|: the leader's pull while held off
+  double margin_m = 0.10;        ///< keep-out = body radius + margin from every obstacle surface
+  double barrier_rate_ps = 2.0;  ///< 1/s: fastest approach to the keep-out per metre left
+  double max_ref_accel_mps2 = 5.0;  ///< bound on the change of dr/dt per second
+  FieldPoint field_at = FieldPoint::reference;  ///< `field_at: reference | vehicle`
   std::size_t max_obstacles = 1024;
 
   /// YAML `lfc:` section, keys as the member names, each optional (default above). Throws ConfigError.
@@ -79,7 +101,7 @@ struct VehicleSample {
 struct LfcOutput {
   Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();     ///< r, the reference for the position loop
   Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();   ///< dr/dt
-  Eigen::Vector3d acc_W_mps2 = Eigen::Vector3d::Zero();  ///< feed-forward (the leader's)
+  Eigen::Vector3d acc_W_mps2 = Eigen::Vector3d::Zero();  ///< feed-forward: d(dr/dt)/dt, low-passed
 };
 
 /// Loggable terms of the last step.
@@ -89,24 +111,34 @@ struct LfcState {
   Eigen::Vector3d e_hat_dot_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d consensus_E_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d closed_loop_error_m = Eigen::Vector3d::Zero();  ///< L - r
-  double max_field = 0.0;             ///< max over obstacles of g_m at the vehicle
+  double max_field = 0.0;             ///< max over obstacles of g_m at the reference
   std::size_t active_obstacles = 0;   ///< obstacles with g_m > 0
   std::size_t obstacles_ignored = 0;  ///< beyond max_obstacles
+  std::size_t barrier_active = 0;     ///< obstacles whose keep-out corrected the rate this step
+  /// Obstacles closing on the reference faster than max_ref_speed_mps lets it get away, or
+  /// whose keep-out could not be kept together with the others (a closing pinch).
+  std::size_t overrun_obstacles = 0;
+  double min_keep_out_clearance_m = 0.0;  ///< min over obstacles of clearance(r) - keep-out
   bool initialized = false;
 };
 
 class LfcGenerator {
  public:
-  /// Throws ConfigError on a bad config. Allocates the per-obstacle log storage.
-  explicit LfcGenerator(const LfcConfig& config);
+  static constexpr double kAccelFilter_s = 0.05;  ///< time constant of the feed-forward's low-pass
+  static constexpr int kBarrierPasses = 50;  ///< Hildreth passes over the active keep-outs, at most
+  static constexpr double kBarrierTolerance_mps = 1e-3;  ///< a keep-out violated by more is overrun
+
+  /// body_radius_m: the vehicle's (centre to propeller tip), for the keep-out. Throws
+  /// ConfigError on a bad config. Allocates the per-obstacle log storage.
+  LfcGenerator(const LfcConfig& config, double body_radius_m);
 
   /// Starts r at ref_pos_W_m with zero rate (engage, or re-engage after a failsafe). RT-safe.
   void reset(const Eigen::Vector3d& ref_pos_W_m) noexcept;
   /// One step of (12). dt_s in (0, 0.5]. RT-safe.
   Status step(const TrajectorySample& leader, const VehicleSample& vehicle, std::span<const ObstacleState> obstacles,
               double dt_s) noexcept;
-  /// V_ob (14) at p for a given leader (used by step, tests and plots). RT-safe; `g_out`, when
-  /// not empty, receives g_m per obstacle (up to its size).
+  /// V_ob (14) at p for a given leader (step evaluates it at the reference; tests and plots
+  /// anywhere). RT-safe; `g_out`, when not empty, receives g_m per obstacle (up to its size).
   [[nodiscard]] Eigen::Vector3d field(const Eigen::Vector3d& p_W_m, const TrajectorySample& leader,
                                       std::span<const ObstacleState> obstacles, std::span<double> g_out = {}) const noexcept;
 
@@ -117,12 +149,28 @@ class LfcGenerator {
     return {strengths_.data(), last_count_};
   }
   [[nodiscard]] const LfcConfig& config() const noexcept { return config_; }
+  /// body radius + margin: the distance from any obstacle surface the reference keeps.
+  [[nodiscard]] double keep_out_m() const noexcept { return keep_out_m_; }
 
  private:
+  /// Applies the keep-out barrier of every obstacle to the rate u at r. RT-safe.
+  /// `fallback` is the normal where an obstacle's is not defined (r on its axis or centre).
+  Eigen::Vector3d barrier(const Eigen::Vector3d& r, Eigen::Vector3d u, std::span<const ObstacleState> obstacles,
+                          const Eigen::Vector3d& fallback) noexcept;
+
   LfcConfig config_;
+  double keep_out_m_ = 0.0;
   LfcState state_;
   std::vector<double> strengths_;
   std::size_t last_count_ = 0;
+  /// The barrier's constraints n . u >= b of one step, with their multipliers (sized at
+  /// construction by max_obstacles).
+  struct Constraint {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    double b = 0.0;
+    double lambda = 0.0;
+  };
+  std::vector<Constraint> constraints_;
 };
 
 }  // namespace lfc::guidance

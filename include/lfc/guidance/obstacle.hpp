@@ -8,7 +8,8 @@
 //
 // YAML (a scenario's obstacles[] entry):
 //   {position_m: [x, y, z], velocity_mps: [vx, vy, vz], radius_m: r, zone_radius_m: z,
-//    shape: cylinder|sphere, height_m: h}
+//    shape: cylinder|sphere, height_m: h, zone_gain_mps: [ax, ay, az], zone_extent_m: [cx, cy, cz]}
+//   (the last two optional: the generator's field_amplitude_mps and zone width by default)
 //   or {waypoints: {points: [{position_m: [..]}, ...], speed_mps: v}, radius_m: .., ...}
 //
 // ObstacleState is what the LFC generator consumes each step (from this motion model offline,
@@ -36,19 +37,29 @@ struct ObstacleState {
   /// Half the cylinder height; infinity for an unbounded column. Unused for spheres.
   double half_height_m = std::numeric_limits<double>::infinity();
   Shape shape = Shape::cylinder;
+  /// The paper's a_x, a_y, a_z (15) for this obstacle; all zero: LfcConfig::field_amplitude_mps.
+  Eigen::Vector3d gain_mps = Eigen::Vector3d::Zero();
+  /// The paper's c_x, c_y, c_z (15) for this obstacle; all zero: (zone_radius_m - radius_m) /
+  /// LfcConfig::zone_sigmas on every axis.
+  Eigen::Vector3d extent_m = Eigen::Vector3d::Zero();
 
   /// Distance from p to the obstacle's surface (negative inside). RT-safe.
   [[nodiscard]] double clearance_m(const Eigen::Vector3d& p_W_m) const noexcept;
   /// True when p is inside the detection zone (the shape grown by zone_radius_m - radius_m). RT-safe.
   [[nodiscard]] bool zone_contains(const Eigen::Vector3d& p_W_m) const noexcept;
-  /// True when every field is finite (half_height_m may be +inf) and the radii are consistent.
+  /// Unit vector along which the clearance grows fastest at p (the outward normal of the
+  /// nearest surface; inside, toward the nearest way out); zero where it is not defined (on a
+  /// column's axis inside it, at a sphere's centre). RT-safe.
+  [[nodiscard]] Eigen::Vector3d outward_normal(const Eigen::Vector3d& p_W_m) const noexcept;
+  /// True when every field is finite (a cylinder's half_height_m may be +inf and must be > 0; a
+  /// sphere's is unused), the radii are consistent, the gains are >= 0 and the extents are
+  /// either all zero or all > 0.
   [[nodiscard]] bool valid() const noexcept;
 
   /// The math's edge for an obstacle as lfc carries it (lfc::Obstacle, values.hpp): centre,
   /// velocity, radius, the detection radius as the zone, a cylinder's half height (a cylinder of
-  /// no height is taken as a sphere; a sphere keeps the unused half height, infinity, which
-  /// valid() accepts). The per-obstacle zone gain and extent are not used here: the field's
-  /// amplitude and width come from LfcConfig. RT-safe.
+  /// no height is taken as a sphere), and the obstacle's own zone gain and extent (zeros: the
+  /// generator's defaults). RT-safe.
   [[nodiscard]] static ObstacleState from(const lfc::Obstacle& o) noexcept {
     ObstacleState s;
     s.pos_W_m = {o.pos_W_m[0], o.pos_W_m[1], o.pos_W_m[2]};
@@ -58,6 +69,8 @@ struct ObstacleState {
     const double half = o.shape == lfc::ObstacleShape::Cylinder ? 0.5 * o.height_m : 0.0;
     s.shape = half > 0.0 ? Shape::cylinder : Shape::sphere;
     if (half > 0.0) s.half_height_m = half;
+    s.gain_mps = {o.zone_gain_mps[0], o.zone_gain_mps[1], o.zone_gain_mps[2]};
+    s.extent_m = {o.zone_extent_m[0], o.zone_extent_m[1], o.zone_extent_m[2]};
     return s;
   }
 };

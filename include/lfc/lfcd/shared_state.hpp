@@ -49,6 +49,10 @@ struct ReferenceState {
   Arr3 ideal_vel_W_mps{};
   Arr3 obstacle_vel_W_mps{};  ///< V_ob
   std::uint32_t obstacles_in_zone = 0;
+  /// Obstacles closing faster than the reference may move away (guidance::LfcState
+  /// overrun_obstacles, MISSION): the keep-out cannot be held against them this cycle.
+  std::uint32_t obstacles_overrun = 0;
+  std::uint32_t overrun_events = 0;  ///< times obstacles_overrun became non-zero, cumulative
   /// The mocap sample this reference was computed from, as the mocap thread handed it over (the
   /// chain's stamps travel in it); its velocity is zero unless vel_valid.
   MocapState mocap{};

@@ -11,7 +11,11 @@
 // final_error_m (|p - ideal reference|), rms_tracking_error_m (over t >= warmup_s while no
 // detection zone contains the ideal reference), zone_exit_time_s (last time a zone contained the
 // ideal reference; -1 if never), recovery_time_s (from zone_exit_time_s to the last time the
-// error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end), realtime_factor
+// error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end), swing_m (peak-to-peak
+// vehicle-to-surface distance over the last kSwingWindow_s of the run, for an obstacle whose
+// zone holds the vehicle all that time: a sustained oscillation at a zone boundary; 0 when the
+// run ends outside every zone), overrun_steps and barrier_steps (generator steps with an
+// obstacle it could not get away from / with its keep-out acting), realtime_factor
 // (simulated seconds per second of this thread's CPU time, CSV writing included: the speed on
 // one core regardless of the machine's load).
 //
@@ -47,6 +51,9 @@ struct Summary {
   double recovery_time_s = -1.0;
   bool recovered = true;
   double max_tilt_deg = 0.0;
+  double swing_m = 0.0;
+  std::size_t barrier_steps = 0;
+  std::size_t overrun_steps = 0;
   double motor_saturation_fraction = 0.0;
   std::size_t rejected_steps = 0;  ///< steps whose inputs were rejected (NaN/inf)
   bool finite = true;              ///< no NaN/inf reached a state or a motor command
@@ -61,6 +68,7 @@ class Runner {
   static constexpr int kLogDivider = 25;     // 20 Hz
   static constexpr double kWarmup_s = 5.0;
   static constexpr double kBackWithin_m = 0.05;
+  static constexpr double kSwingWindow_s = 5.0;
 
   explicit Runner(const Scenario& scenario);
 

@@ -16,6 +16,14 @@
 //   initial: {position_m: [x, y, z]}  (optional; default the reference at t = 0)
 //   obstacles: [ an obstacle (guidance/obstacle.hpp), ... ]  (optional)
 //   disturbance: {force_W_N, torque_B_Nm, gust: {...}}       (optional; model/quadrotor.hpp)
+//   sensing: {mocap_rate_hz, mocap_latency_ms, mocap_noise_m, mocap_jitter_ms, seed}  (optional)
+//     without it the loops see the true state; with it they see what the daemon sees: poses
+//     captured at mocap_rate_hz with Gaussian noise (std dev mocap_noise_m per axis), received
+//     mocap_latency_ms plus a uniform [0, mocap_jitter_ms] later (in order), through the
+//     daemon's own mocap chain (lfc::mocap::MocapProcessor: validation, velocity Kalman filter,
+//     latency compensation; its shipped defaults). Deterministic for a given seed.
+// A scenario whose obstacle passes the leader faster than the vehicle can get out of its way is
+// refused at load, with the obstacle, the speed and the limit (Scenario::unservable).
 // Relative paths are tried from the working directory, then from the scenario's folder.
 // Loading is start-up code: allocates, throws ConfigError.
 
@@ -30,6 +38,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +57,18 @@ struct GainSet {
                       const std::string& key = "gains");
 };
 
+/// A scenario's `sensing:` section (see above). enabled false: the loops see the true state.
+struct Sensing {
+  bool enabled = false;
+  double mocap_rate_hz = 100.0;
+  double mocap_latency_ms = 0.0;
+  double mocap_noise_m = 0.0;
+  double mocap_jitter_ms = 0.0;
+  std::uint64_t seed = 1;
+
+  static Sensing from_section(const config::Section& s);
+};
+
 struct Scenario {
   std::string name;
   std::string file;
@@ -57,9 +79,19 @@ struct Scenario {
   Eigen::Vector3d initial_pos_W_m = Eigen::Vector3d::Zero();
   std::vector<guidance::Obstacle> obstacles;
   model::DisturbanceModel disturbance;
+  Sensing sensing;
 
+  /// Refuses (ConfigError) a scenario with an obstacle no zone can serve (unservable()).
   static Scenario load(const std::string& path);
   static Scenario from_section(const config::Section& s);
+  /// Empty, or why an obstacle cannot be avoided whatever the zone: it passes the leader faster
+  /// than the reference may move (lfc.max_ref_speed_mps), or than the vehicle can brake for it
+  /// (barrier_rate_ps x speed above g tan(max_tilt)), while its field can reach the leader.
+  struct Unservable {
+    std::size_t obstacle = 0;  ///< index in obstacles
+    std::string reason;
+  };
+  [[nodiscard]] std::optional<Unservable> unservable() const;
 };
 
 }  // namespace lfc::scenario

@@ -144,7 +144,7 @@ void Telemetry::publish_health(std::int64_t now_ns) {
 
 void Telemetry::loop() {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / cfg_.telemetry.rate_hz));
-  std::int64_t next_health = 0, next_mode = 0;
+  std::int64_t next_health = 0, next_mode = 0, next_overrun_log = 0;
   while (!stop_.load()) {
     const std::int64_t now = mono_now_ns();
     flush();
@@ -170,6 +170,13 @@ void Telemetry::loop() {
       o.obstacle_vel_W_mps = eig(r.obstacle_vel_W_mps);
       o.obstacles_in_zone = r.obstacles_in_zone;
       pub_.publish(o);
+      if (r.overrun_events != overrun_events_logged_ && now >= next_overrun_log) {  // at most 1/s
+        spdlog::warn("guidance: {} obstacle(s) closing faster than the reference may move away "
+                     "(lfc.max_ref_speed_mps): the keep-out cannot be held ({} such event(s) so far)",
+                     r.obstacles_overrun, r.overrun_events);
+        overrun_events_logged_ = r.overrun_events;
+        next_overrun_log = now + 1'000'000'000;
+      }
       if (now >= next_mode) {
         next_mode = now + 1'000'000'000;
         publish_mode(r, r.last_reason);

@@ -54,6 +54,7 @@ class Telemetry {
   dds::TelemetryPublisher pub_;
   std::atomic<bool> stop_{false};
   std::atomic<flight::State> last_state_{flight::State::kDisarmed};
+  std::uint32_t overrun_events_logged_ = 0;  ///< ReferenceState::overrun_events already warned of
   std::thread thread_;
   std::ofstream csv_;
   std::int64_t csv_t0_ns_ = 0;

@@ -57,7 +57,9 @@ Json to_json(const RunStats& r) {
                     {"max_deviation_m", number(m.max_deviation_m)},
                     {"rms_tracking_error_m", number(m.rms_tracking_error_m)},
                     {"final_error_m", number(m.final_error_m)},
-                    {"min_clearance_m", number(m.flown ? m.min_clearance_m : -1.0)}};
+                    {"min_clearance_m", number(m.flown ? m.min_clearance_m : -1.0)},
+                    {"barrier_steps", m.barrier_steps},
+                    {"overrun_steps", m.overrun_steps}};
   doc["final_state"] = flight::to_string(r.final_state);
   doc["alloc_guard"] = {{"installed", r.alloc_guard_installed}, {"violations", r.alloc_violations}};
   doc["mocap"] = {{"received", r.mocap.received},

@@ -6,7 +6,7 @@
 //             wake_latency_p99_us, wake_latency_max_us, exec_time_p99_us, exec_time_max_us}],
 //   deadline_misses, mocap_to_can_latency_us {p50, p99, max, mean, count},
 //   mission {flown, duration_s, max_deviation_m, rms_tracking_error_m, final_error_m,
-//            min_clearance_m (-1 when no mission was flown)},
+//            min_clearance_m (-1 when no mission was flown), barrier_steps, overrun_steps},
 //   final_state, alloc_guard {installed, violations},
 //   mocap {received, accepted, rejected_nan, rejected_jump, rejected_stale,
 //          rejected_out_of_order, rejected_future},

@@ -25,11 +25,18 @@ bool to_flight_command(dds::CommandKind k, flight::Command& out) noexcept {
 }  // namespace
 
 ReferenceStage::ReferenceStage(const DaemonConfig& config)
-    : cfg_(config), sm_(config.flight), lfc_(config.gains.lfc) {}
+    : cfg_(config), sm_(config.flight), lfc_(config.gains.lfc, config.vehicle.body_radius_m) {}
+
+namespace {
+// The mocap reading of a step: nothing received yet reads as the empty sample (seq 0).
+const MocapState& mocap_of(const ReferenceInputs& in) noexcept {
+  static const MocapState kNone{};
+  return in.mocap != nullptr ? *in.mocap : kNone;
+}
+}  // namespace
 
 flight::Inputs ReferenceStage::judge(const ReferenceInputs& in, std::int64_t now_ns) const noexcept {
-  static const MocapState kNone{};
-  const MocapState& m = in.mocap != nullptr ? *in.mocap : kNone;
+  const MocapState& m = mocap_of(in);
   flight::Inputs f;
   f.now_ns = now_ns;
   f.mocap_received = m.seq > 0;
@@ -70,8 +77,7 @@ void ReferenceStage::answer(std::span<const dds::CommandRequest> commands, const
 }
 
 ReferenceOutputs ReferenceStage::step(const ReferenceInputs& in, std::int64_t now_ns) noexcept {
-  static const MocapState kNone{};
-  const MocapState& m = in.mocap != nullptr ? *in.mocap : kNone;
+  const MocapState& m = mocap_of(in);
   const flight::Inputs f = judge(in, now_ns);
   answer(in.commands, f);
   const flight::Output& o = sm_.step(f);
@@ -101,6 +107,7 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
   Eigen::Vector3d ideal_v = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_ob = Eigen::Vector3d::Zero();
   std::uint32_t in_zone = 0;
+  std::uint32_t overrun = 0;
   const bool was_mission = ref_.target == flight::Target::kMission && ref_.action == flight::Action::kTrack;
 
   if (o.action != flight::Action::kTrack) {
@@ -153,6 +160,7 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
         ideal_v = leader.vel_W_mps;
         v_ob = lfc_.state().v_ob_W_mps;
         in_zone = static_cast<std::uint32_t>(lfc_.state().active_obstacles);
+        overrun = static_cast<std::uint32_t>(lfc_.state().overrun_obstacles);
         leader_pos_W_m_ = leader.pos_W_m;
         const bool ended = t_s >= cfg_.mission_duration_s;
         metrics_updated_ = track_mission(p, n, ended);
@@ -193,6 +201,8 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
   ref_.ideal_vel_W_mps = arr(ideal_v);
   ref_.obstacle_vel_W_mps = arr(v_ob);
   ref_.obstacles_in_zone = in_zone;
+  if (overrun > 0 && ref_.obstacles_overrun == 0) ++ref_.overrun_events;
+  ref_.obstacles_overrun = overrun;
   ref_.mocap = m;
   if (!m.vel_valid) ref_.mocap.vel_W_mps = Arr3{};
   ref_.stamp_ns = now_ns;
@@ -207,6 +217,8 @@ bool ReferenceStage::track_mission(const Eigen::Vector3d& p_W_m, std::size_t n_o
     leader_in_zone = leader_in_zone || obstacles_[i].zone_contains(leader_pos_W_m_);
   }
   metrics_.flown = true;
+  if (lfc_.state().barrier_active > 0) ++metrics_.barrier_steps;
+  if (lfc_.state().overrun_obstacles > 0) ++metrics_.overrun_steps;
   metrics_.max_deviation_m = std::max(metrics_.max_deviation_m, err);
   if (!leader_in_zone) {
     err_sq_sum_ += err * err;

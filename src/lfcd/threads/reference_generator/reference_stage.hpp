@@ -38,6 +38,8 @@ struct MissionMetrics {
   double rms_tracking_error_m = 0.0;  ///< RMS |p - leader| while no zone contains the leader
   double final_error_m = 0.0;       ///< |p - leader| at mission end
   double min_clearance_m = 1e9;     ///< vehicle centre to obstacle surface, from mocap
+  std::uint64_t barrier_steps = 0;  ///< steps in which the keep-out barrier corrected the rate
+  std::uint64_t overrun_steps = 0;  ///< steps with an obstacle the reference could not escape
   std::uint64_t samples = 0;
 };
 
