@@ -166,8 +166,10 @@ Summary Runner::run(std::ostream* csv) {
   long sat_count = 0;
   double last_big_error_s = -1.0;
   double min_cos_tilt = 1.0;
-  // Per obstacle over the swing window: in its zone throughout, and the clearance's range.
-  std::vector<char> swing_in_zone(n_obs, 1);
+  // Per obstacle over the swing window: whether its zone held the leader or the vehicle
+  // throughout, and the range of the vehicle's clearance to it.
+  std::vector<char> swing_leader_in(n_obs, 1);
+  std::vector<char> swing_vehicle_in(n_obs, 1);
   std::vector<double> swing_lo(n_obs, std::numeric_limits<double>::infinity());
   std::vector<double> swing_hi(n_obs, -std::numeric_limits<double>::infinity());
   const double swing_from_s = sc_.duration_s - kSwingWindow_s;
@@ -208,7 +210,8 @@ Summary Runner::run(std::ostream* csv) {
       sum.min_clearance_m = std::min(sum.min_clearance_m, c);
       in_zone = in_zone || obs[m].zone_contains(leader.pos_W_m);
       if (t >= swing_from_s) {
-        swing_in_zone[m] = static_cast<char>(swing_in_zone[m] != 0 && obs[m].zone_contains(x.pos_W_m));
+        swing_leader_in[m] = static_cast<char>(swing_leader_in[m] != 0 && obs[m].zone_contains(leader.pos_W_m));
+        swing_vehicle_in[m] = static_cast<char>(swing_vehicle_in[m] != 0 && obs[m].zone_contains(x.pos_W_m));
         swing_lo[m] = std::min(swing_lo[m], c);
         swing_hi[m] = std::max(swing_hi[m], c);
       }
@@ -256,7 +259,8 @@ Summary Runner::run(std::ostream* csv) {
   }
 
   for (std::size_t m = 0; m < n_obs; ++m) {
-    if (swing_in_zone[m] != 0 && swing_hi[m] >= swing_lo[m]) sum.swing_m = std::max(sum.swing_m, swing_hi[m] - swing_lo[m]);
+    const bool held = swing_leader_in[m] != 0 || swing_vehicle_in[m] != 0;
+    if (held && swing_hi[m] >= swing_lo[m]) sum.swing_m = std::max(sum.swing_m, swing_hi[m] - swing_lo[m]);
   }
   sum.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   sum.final_error_m = (plant.state().pos_W_m - leader.pos_W_m).norm();

@@ -13,8 +13,8 @@
 // ideal reference; -1 if never), recovery_time_s (from zone_exit_time_s to the last time the
 // error exceeded 5 cm; -1 if no zone), recovered (error <= 5 cm at the end), swing_m (peak-to-peak
 // vehicle-to-surface distance over the last kSwingWindow_s of the run, for an obstacle whose
-// zone holds the vehicle all that time: a sustained oscillation at a zone boundary; 0 when the
-// run ends outside every zone), overrun_steps and barrier_steps (generator steps with an
+// zone holds the leader or the vehicle all that time: a sustained oscillation where the
+// reference rests against a field; 0 when no zone holds either at the end), overrun_steps and barrier_steps (generator steps with an
 // obstacle it could not get away from / with its keep-out acting), realtime_factor
 // (simulated seconds per second of this thread's CPU time, CSV writing included: the speed on
 // one core regardless of the machine's load).
