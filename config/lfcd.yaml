@@ -139,6 +139,28 @@ dds:
     max_age_ms: 100           # older at arrival: rejected as stale
     max_jump_m: 0.2           # implausible jumps are rejected
     latency_compensation: true
+  # The obstacles the reference generator avoids (lfc/dds/obstacle_input.hpp): the ObstacleArray
+  # on <topic_prefix>/obstacles, the obstacle rigid bodies the mocap tracks (one PoseStamped topic
+  # each), or both, merged into one set of at most 32: the array's obstacles first, then the live
+  # bodies; a body replaces the array's obstacle of its id. Each body goes through the vehicle's
+  # mocap chain as configured above (NaN, stale, jump checks: rejected samples are counted, in the
+  # stats file's obstacles.bodies, and logged at most once a second; velocity from the same
+  # Kalman filter; latency compensation).
+  obstacles:
+    source: both              # array | bodies | both: what lfcd reads (both: the array, and the
+                              # bodies when any is listed)
+    body_timeout_ms: 500      # a body without an accepted pose stays at its last estimate this long,
+                              # then is dropped with one log line until its next pose; at least two
+                              # mocap periods (20 ms at 100 Hz), at most 10000
+    bodies: []                # one flow mapping per rigid body, e.g.
+    # - {topic: rt/vrpn_mocap/pole1/pose,  # its PoseStamped topic (rt/..., not dds.mocap.topic)
+    #    id: 101,                          # unique among the bodies
+    #    shape: cylinder,                  # cylinder (vertical, centred on the pose) | sphere
+    #    radius_m: 0.35,                   # its physical radius
+    #    height_m: 2.4,                    # a cylinder's full height (default 2; spheres: unused)
+    #    detection_radius_m: 0.75,         # the avoidance zone's radius from the centre (>= radius_m)
+    #    zone_gain_mps: [6, 6, 0],         # a_x, a_y, a_z of the paper's eq. 15: added velocity, [0, 10]
+    #    zone_extent_m: [0.18, 0.18, 0.18]}  # c_x, c_y, c_z of eq. 15: the zone's extent, (0, 100]
 
 # JSON statistics written at exit ("" = none): deadline misses, mocap-to-CAN latency, mission
 # tracking figures, allocation-guard violations.

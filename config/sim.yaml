@@ -9,7 +9,9 @@ ground_z_m: 0.0            # m, height of the floor in the mocap frame
 physics_rate_hz: 400       # Hz, plant (RK4) and the flight controller's onboard attitude loop
 io_rate_hz: 100            # Hz, bus and mocap ticks; the physics runs 400/100 = 4 substeps per tick
                            # (on the one-CPU test guest a system call costs ~150-250 us)
-obstacles_rate_hz: 10      # Hz, ObstacleArray publication
+obstacles_rate_hz: 10      # Hz, ObstacleArray publication (mocap bodies go at mocap.rate_hz)
+obstacles_clock: start     # start: the scenario's obstacles move from lfc-sim's start | command:
+                           # they rest at their t = 0 state until `obstacles_start` on stdin
 trajectory_rate_hz: 50     # Hz, rows of DIR/sim_trajectory.csv (the truth)
 
 mocap:
@@ -35,6 +37,13 @@ dds:
   topic_prefix: rt/lfc
   mocap:
     topic: rt/vrpn_mocap/lfc1/pose
+  # What carries the scenario's obstacles (lfcd reads the same section as what it takes):
+  obstacles:
+    source: both           # array: the ObstacleArray at obstacles_rate_hz | bodies: a PoseStamped
+                           # per body below, with the vehicle's mocap rate, latency, noise and
+                           # dropouts | both (the bodies when any is listed); --obstacles overrides
+    bodies: []             # lfcd's entries (config/lfcd.yaml); body id k is the scenario's k-th
+                           # obstacle (1-based, as in the array); the pose is its centre
 
 # Scheduled faults (also typed on lfc-sim's stdin at run time, see lfc-sim --help):
 #   {kind: mocap_dropout | mocap_latency | mocap_nan | mocap_jump | silent_node | failed_esc,

@@ -56,7 +56,15 @@ DdsConfig DdsConfig::from_section(const Section& dds) {
   }
   if (dds.has("obstacles")) {
     const Section obs = dds.section("obstacles");
-    c.obstacles = obstacle_input_config_from_section(obs);
+    c.obstacles = obstacle_input_config_from_section(obs, c.topics.mocap_pose);
+    // A body is tracked at the mocap's rate: a timeout within two periods would drop it between
+    // two ordinary poses.
+    const double two_periods_ms = 2000.0 / c.mocap.rate_nominal_hz;
+    if (obs.has("body_timeout_ms") && c.obstacles.body_timeout_ms < two_periods_ms) {
+      throw obs.error("body_timeout_ms", "must be at least two mocap periods (" + lfc::config::format_number(two_periods_ms) +
+                                             " ms at dds.mocap.rate_nominal_hz " +
+                                             lfc::config::format_number(c.mocap.rate_nominal_hz) + ")");
+    }
     obs.finish();
   }
   if (dds.has("commands")) {

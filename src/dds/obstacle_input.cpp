@@ -3,20 +3,63 @@
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/conversions.hpp"
 
+#include <set>
+
 namespace lfc::dds {
 
 using lfc::config::Range;
 
-ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Section& s) {
+namespace {
+
+constexpr const char* kSourceNames[] = {"array", "bodies", "both"};
+
+std::vector<Obstacle> body_shapes(const ObstacleInputConfig& cfg) {
+  std::vector<Obstacle> shapes;
+  if (!cfg.reads_bodies()) return shapes;
+  for (const auto& b : cfg.bodies) shapes.push_back(b.shape);
+  return shapes;
+}
+
+}  // namespace
+
+const char* to_string(ObstacleSource s) noexcept { return kSourceNames[static_cast<int>(s)]; }
+
+bool obstacle_source_from_string(const std::string& s, ObstacleSource& out) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    if (s == kSourceNames[i]) {
+      out = static_cast<ObstacleSource>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Section& s, const std::string& vehicle_topic) {
   ObstacleInputConfig c;
-  c.max_age_ms = s.number("max_age_ms", c.max_age_ms, Range{1, 60000});
+  if (s.has("max_age_ms")) {
+    // The key of the first version (never read by lfcd): say what replaced it.
+    throw s.error("max_age_ms", "renamed body_timeout_ms (how long a body without a pose stays in the set)");
+  }
+  (void)obstacle_source_from_string(s.choice("source", "both", {"array", "bodies", "both"}), c.source);
+  c.body_timeout_ms = s.number("body_timeout_ms", c.body_timeout_ms, Range{10, 10000});
+  std::set<std::uint32_t> ids;
+  std::set<std::string> topics;
   if (s.has("bodies")) {
-    for (const auto& b : s.sections("bodies")) {
+    const std::vector<lfc::config::Section> entries = s.sections("bodies");
+    if (entries.size() > kMaxObstacles) {
+      throw s.error("bodies", std::to_string(entries.size()) + " bodies: at most " + std::to_string(kMaxObstacles));
+    }
+    for (const auto& b : entries) {
       ObstacleBodyConfig body;
       body.topic = b.text("topic");
       if (body.topic.rfind("rt/", 0) != 0) throw b.error("topic", "must start with rt/ (ROS 2 topic mapping)");
+      if (!vehicle_topic.empty() && body.topic == vehicle_topic) {
+        throw b.error("topic", "'" + body.topic + "' is the vehicle's own pose topic (dds.mocap.topic)");
+      }
+      if (!topics.insert(body.topic).second) throw b.error("topic", "'" + body.topic + "' is another body's topic too");
       auto& o = body.shape;
       o.id = static_cast<std::uint32_t>(b.integer("id", Range{0, 4294967295.0}));
+      if (!ids.insert(o.id).second) throw b.error("id", std::to_string(o.id) + " is another body's id too");
       o.shape = b.choice("shape", {"cylinder", "sphere"}) == "sphere" ? ObstacleShape::Sphere : ObstacleShape::Cylinder;
       o.radius_m = b.number("radius_m", Range{0.01, 100});
       o.height_m = b.number("height_m", o.shape == ObstacleShape::Sphere ? 0.0 : 2.0, Range{0, 100});
@@ -31,69 +74,83 @@ ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Sectio
       c.bodies.push_back(body);
     }
   }
+  if (c.source == ObstacleSource::Bodies && c.bodies.empty()) {
+    throw s.error("source", "bodies, but dds.obstacles.bodies lists none");
+  }
   return c;
 }
 
-struct ObstacleInput::Body {
-  Body(Participant& p, const ObstacleBodyConfig& c, const mocap::MocapConfig& f)
-      : cfg(c), reader(p, c.topic, QosClass::Stream), processor(f) {}
-  ObstacleBodyConfig cfg;
+struct ObstacleInput::BodyReader {
+  BodyReader(Participant& p, const std::string& topic) : reader(p, topic, QosClass::Stream) {
+    // Room for long frame ids, so a reused sample's string does not grow while flying.
+    msg.header().frame_id().reserve(64);
+    reader.get()->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+  }
   Reader<geometry_msgs::msg::PoseStampedPubSubType> reader;
-  mocap::MocapProcessor processor;
   geometry_msgs::msg::PoseStamped msg;
-  MocapState last;
-  bool have = false;
 };
-
-int ObstacleInput::matched_array_writers() const noexcept { return array_reader_.status().matched.load(); }
-
-int ObstacleInput::matched_body_writers(std::size_t i) const noexcept {
-  return i < bodies_.size() ? bodies_[i]->reader.status().matched.load() : 0;
-}
 
 ObstacleInput::ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
                              const mocap::MocapConfig& body_filter)
-    : cfg_(cfg), array_reader_(p, array_topic, QosClass::Stream) {
-  for (const auto& b : cfg.bodies) bodies_.push_back(std::make_unique<Body>(p, b, body_filter));
+    : cfg_(cfg),
+      merge_(body_shapes(cfg), body_filter, static_cast<std::int64_t>(cfg.body_timeout_ms * 1e6)) {
+  if (cfg_.reads_array()) {
+    array_reader_ = std::make_unique<Reader<lfc_msgs::msg::ObstacleArrayPubSubType>>(p, array_topic, QosClass::Stream);
+    array_reader_->get()->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+    array_msg_.obstacles().reserve(kMaxObstacles);
+  }
+  if (cfg_.reads_bodies()) {
+    for (const auto& b : cfg_.bodies) body_readers_.push_back(std::make_unique<BodyReader>(p, b.topic));
+  }
 }
 
 ObstacleInput::~ObstacleInput() = default;
 
-bool ObstacleInput::poll(ObstacleSet& out, std::int64_t now_mono_ns) {
-  bool changed = false;
+void ObstacleInput::attach(fdds::WaitSet& ws) {
+  if (array_reader_) ws.attach_condition(array_reader_->get()->get_statuscondition());
+  for (auto& b : body_readers_) ws.attach_condition(b->reader.get()->get_statuscondition());
+}
+
+void ObstacleInput::detach(fdds::WaitSet& ws) {
+  if (array_reader_) ws.detach_condition(array_reader_->get()->get_statuscondition());
+  for (auto& b : body_readers_) ws.detach_condition(b->reader.get()->get_statuscondition());
+}
+
+int ObstacleInput::matched_array_writers() const noexcept {
+  return array_reader_ ? array_reader_->status().matched.load() : 0;
+}
+
+int ObstacleInput::matched_body_writers(std::size_t i) const noexcept {
+  return i < body_readers_.size() ? body_readers_[i]->reader.status().matched.load() : 0;
+}
+
+ObstacleInput::PollResult ObstacleInput::poll(ObstacleSet& out, std::int64_t now_mono_ns) noexcept {
+  PollResult r;
   fdds::SampleInfo info;
-  while (array_reader_.take(array_msg_, info)) {
-    ObstacleSet s;
-    if (const char* why = obstacles_from_msg(array_msg_, s)) {
-      last_error_ = why;
-      ++rejected_arrays_;
-      continue;
-    }
-    array_set_ = s;
-    changed = true;
-  }
-  for (auto& b : bodies_) {
-    while (b->reader.take(b->msg, info)) {
-      MocapState s;
-      if (b->processor.process(raw_pose_from_msg(b->msg, lfc::mono_now_ns(), lfc::realtime_now_ns()), s) ==
-          mocap::MocapVerdict::Accepted) {
-        b->last = s;
-        b->have = true;
-        changed = true;
+  if (array_reader_) {
+    while (array_reader_->take(array_msg_, info)) {
+      if (const char* why = obstacles_from_msg(array_msg_, scratch_)) {
+        last_error_ = why;
+        ++rejected_arrays_;
+        r.array_rejected = true;
+        continue;
       }
+      merge_.set_array(scratch_);
+      ++accepted_arrays_;
+      r.changed = true;
     }
   }
-  out = array_set_;
-  for (const auto& b : bodies_) {
-    const bool fresh = b->have && static_cast<double>(now_mono_ns - b->last.capture_stamp_ns) <= cfg_.max_age_ms * 1e6;
-    if (!fresh || out.count >= out.items.size()) continue;
-    Obstacle o = b->cfg.shape;
-    o.pos_W_m = b->last.pos_W_m;
-    o.vel_W_mps = b->last.vel_W_mps;
-    o.stamp_ns = b->last.capture_stamp_ns;
-    out.items[out.count++] = o;
+  for (std::size_t i = 0; i < body_readers_.size(); ++i) {
+    BodyReader& b = *body_readers_[i];
+    while (b.reader.take(b.msg, info)) {
+      const mocap::RawPose raw = raw_pose_from_msg(b.msg, lfc::mono_now_ns(), lfc::realtime_now_ns());
+      if (merge_.body(i).add(raw) == mocap::MocapVerdict::Accepted) r.changed = true;
+    }
   }
-  return changed;
+  r.bodies = merge_.update(now_mono_ns);
+  r.changed = r.changed || r.bodies.any();
+  merge_.merge(out);
+  return r;
 }
 
 }  // namespace lfc::dds

@@ -235,6 +235,7 @@ int run(int argc, char** argv) {
   telemetry.flush();
   telemetry.stop();
   command_io.stop();
+  command_io.log_obstacle_summary();
   MissionMetrics mm;
   (void)metrics.read(mm);
   ReferenceState last;
@@ -263,6 +264,20 @@ int run(int argc, char** argv) {
     rs.commands_sent = can_if.commands_sent();
     rs.stop_commands_sent = can_if.stops_sent();
     rs.run_s = static_cast<double>(mono_now_ns() - supervisor_loop.start_ns()) * 1e-9;
+    const dds::ObstacleInput& oi = command_io.obstacles();
+    rs.obstacles.source = dds::to_string(oi.config().source);
+    rs.obstacles.arrays_accepted = oi.accepted_arrays();
+    rs.obstacles.arrays_rejected = oi.rejected_arrays();
+    for (std::size_t i = 0; i < oi.body_count(); ++i) {
+      const mocap::ObstacleBody& b = oi.body(i);
+      const mocap::MocapCounters& k = b.counters();
+      rs.obstacles.bodies.push_back({oi.body_config(i).shape.id,
+                                     oi.body_config(i).topic,
+                                     {k.received.load(), k.accepted.load(), k.rejected_nan.load(), k.rejected_jump.load(),
+                                      k.rejected_stale.load(), k.rejected_out_of_order.load(), k.rejected_future.load()},
+                                     b.appearances(),
+                                     b.drops()});
+    }
     (void)write_run_stats(cfg.stats_file, rs);
   }
   spdlog::info("stopped in state {}; {} stop commands sent", flight::to_string(last.state), can_if.stops_sent());

@@ -114,6 +114,8 @@ SimConfig SimConfig::from_section(const Section& root) {
   c.io_rate_hz = root.number("io_rate_hz", c.io_rate_hz, Range{50, 2000});
   if (c.io_rate_hz > c.physics_rate_hz) throw root.error("io_rate_hz", "must not exceed physics_rate_hz");
   c.obstacles_rate_hz = root.number("obstacles_rate_hz", c.obstacles_rate_hz, Range{0.1, 100});
+  c.obstacles_clock = root.choice("obstacles_clock", "start", {"start", "command"}) == "command" ? ObstacleClock::kCommand
+                                                                                              : ObstacleClock::kStart;
   c.trajectory_rate_hz = root.number("trajectory_rate_hz", c.trajectory_rate_hz, Range{1, 500});
   if (root.has("mocap")) {
     const Section m = root.section("mocap");
@@ -140,6 +142,17 @@ SimConfig SimConfig::from_section(const Section& root) {
     s.finish();
   }
   c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
+  // A body publishes the scenario obstacle of its id (1-based, the ids of the ObstacleArray).
+  const std::size_t n_obstacles = c.scenario.obstacles.size();
+  for (std::size_t i = 0; i < c.dds.obstacles.bodies.size(); ++i) {
+    const std::uint32_t id = c.dds.obstacles.bodies[i].shape.id;
+    if (id < 1 || id > n_obstacles) {
+      throw root.section("dds").section("obstacles").sections("bodies")[i].error(
+          "id", std::to_string(id) + " names no obstacle of scenario " + c.scenario.name + " (its " +
+                    std::to_string(n_obstacles) + " obstacle(s) are ids 1.." + std::to_string(n_obstacles) +
+                    ", in file order)");
+    }
+  }
   if (root.has("faults")) {
     for (const auto& f : root.sections("faults")) c.faults.push_back(fault_from_section(f));
   }

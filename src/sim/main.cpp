@@ -1,10 +1,14 @@
-// lfc-sim --config config/sim.yaml [--out DIR]: the simulated vehicle and mocap system.
+// lfc-sim --config config/sim.yaml [--out DIR] [--obstacles array|bodies|both]: the simulated
+// vehicle and mocap system.
 //
 // Composition root of the simulator process: the plant (VehicleSim) in real time, its DroneCAN
 // nodes on SocketCAN (SimBus), the mocap system on DDS (PoseStamped at mocap.rate_hz with
-// latency, noise and dropouts; the scenario's obstacles as an ObstacleArray), fault injection
-// from the config and from stdin (one command per line, see sim/config.hpp), and the truth:
-// DIR/sim_trajectory.csv and DIR/sim_summary.json (pretty JSON) written as it runs / at exit.
+// latency, noise and dropouts; the scenario's obstacles as an ObstacleArray, as mocap bodies
+// (a PoseStamped per body of dds.obstacles.bodies, same rate, latency and noise as the vehicle's),
+// or both: dds.obstacles.source, or --obstacles), fault injection from the config and from stdin
+// (one command per line, see sim/config.hpp; `obstacles_start` starts the obstacles' motion when
+// obstacles_clock is command), and the truth: DIR/sim_trajectory.csv and DIR/sim_summary.json
+// (pretty JSON) written as it runs / at exit.
 //
 // It runs at SCHED_OTHER on purpose: on a one-CPU machine the daemon's RT threads must win.
 // Exit: SIGINT/SIGTERM (status 0), bad config (2), start-up failure (1).
@@ -27,6 +31,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -35,6 +40,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <string>
@@ -67,6 +73,8 @@ class CommandInbox {
     return true;
   }
   std::atomic<bool> clear{false};
+  std::atomic<bool> obstacles_start{false};
+  std::atomic<int> bodies_on{-1};  ///< bodies_off / bodies_on typed: 0 / 1; -1: nothing new
 
  private:
   std::mutex m_;
@@ -84,6 +92,14 @@ void read_commands(CommandInbox& inbox) {
     if (line == "clear") {
       inbox.clear.store(true);
       std::fprintf(stderr, "lfc-sim: faults cleared\n");
+      continue;
+    }
+    if (line == "obstacles_start") {
+      inbox.obstacles_start.store(true);
+      continue;
+    }
+    if (line == "bodies_off" || line == "bodies_on") {
+      inbox.bodies_on.store(line == "bodies_on" ? 1 : 0);
       continue;
     }
     lfc::sim::Fault f;
@@ -108,20 +124,47 @@ struct PendingPose {
   std::int64_t capture_realtime_ns = 0;
   Eigen::Vector3d pos_W_m;
   Eigen::Quaterniond q_WB;
+  std::size_t body = 0;  ///< obstacle bodies: index into the body writers
 };
+
+/// Scenario obstacle `o` as lfc carries it (the ObstacleArray's entry of id `id`): the zone's gain
+/// and extent from the scenario's gains, as the generator derives its field from them.
+lfc::Obstacle obstacle_of(const lfc::guidance::ObstacleState& o, std::uint32_t id, const lfc::guidance::LfcConfig& g,
+                          std::int64_t stamp_ns) {
+  lfc::Obstacle d;
+  d.id = id;
+  d.pos_W_m = lfc::arr(o.pos_W_m);
+  d.vel_W_mps = lfc::arr(o.vel_W_mps);
+  d.shape = o.shape == lfc::guidance::Shape::sphere ? lfc::dds::ObstacleShape::Sphere : lfc::dds::ObstacleShape::Cylinder;
+  d.radius_m = o.radius_m;
+  d.height_m = std::isfinite(o.half_height_m) ? 2.0 * o.half_height_m : 100.0;
+  d.detection_radius_m = o.zone_radius_m;
+  d.zone_gain_mps = lfc::arr(g.field_amplitude_mps);
+  d.zone_extent_m = lfc::arr(Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / g.zone_sigmas));
+  d.stamp_ns = stamp_ns;
+  return d;
+}
+
+constexpr const char* kUsage = "usage: lfc-sim [--config FILE] [--out DIR] [--obstacles array|bodies|both]";
 
 int run(int argc, char** argv) {
   std::string config_path = "config/sim.yaml";
   std::string out_dir = "sim-out";
+  std::string obstacles_text;
   CLI::App app("the simulated vehicle and mocap system", "lfc-sim");
   lfc::cli::configure(app);
   app.add_option("--config", config_path);
   app.add_option("--out", out_dir);
+  CLI::Option* obstacles_opt = app.add_option("--obstacles", obstacles_text);
   const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
   if (parsed.help) {
-    std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR]\n"
+    std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR] [--obstacles array|bodies|both]\n"
+                "  --obstacles  what carries the scenario's obstacles (overrides dds.obstacles.source): the\n"
+                "               ObstacleArray, the mocap bodies of dds.obstacles.bodies, or both\n"
                 "stdin commands: mocap_dropout [s] | mocap_latency <ms> [s] | mocap_nan [s] | mocap_jump <m> [s]\n"
-                "                silent_node <id> [s] | failed_esc <index> [s] | clear\n");
+                "                silent_node <id> [s] | failed_esc <index> [s] | clear\n"
+                "                obstacles_start (obstacles_clock: command: the obstacles start moving)\n"
+                "                bodies_off | bodies_on (stop / resume the obstacle bodies' poses)\n");
     return 0;
   }
   const std::vector<std::string> extra = lfc::cli::unknown(app);
@@ -131,7 +174,12 @@ int run(int argc, char** argv) {
                              : parsed.error->kind == lfc::cli::ArgError::Kind::kMissingValue
                                  ? "unknown argument '" + parsed.error->argument + "'"
                                  : parsed.error->message;
-    std::fprintf(stderr, "lfc-sim: %s (usage: lfc-sim [--config FILE] [--out DIR])\n", what.c_str());
+    std::fprintf(stderr, "lfc-sim: %s (%s)\n", what.c_str(), kUsage);
+    return 2;
+  }
+  lfc::dds::ObstacleSource obstacles_override = lfc::dds::ObstacleSource::Both;
+  if (obstacles_opt->count() > 0 && !lfc::dds::obstacle_source_from_string(obstacles_text, obstacles_override)) {
+    std::fprintf(stderr, "lfc-sim: --obstacles: '%s' is not array, bodies or both (%s)\n", obstacles_text.c_str(), kUsage);
     return 2;
   }
   lfc::sim::SimConfig cfg;
@@ -141,6 +189,14 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "lfc-sim: bad config: %s\n", e.what());
     return 2;
   }
+  if (obstacles_opt->count() > 0) cfg.dds.obstacles.source = obstacles_override;
+  const lfc::dds::ObstacleInputConfig& obstacle_out = cfg.dds.obstacles;
+  if (obstacle_out.source == lfc::dds::ObstacleSource::Bodies && obstacle_out.bodies.empty()) {
+    std::fprintf(stderr, "lfc-sim: --obstacles bodies: dds.obstacles.bodies of %s lists no body\n", config_path.c_str());
+    return 2;
+  }
+  const bool publish_array = obstacle_out.reads_array();    // the schema is lfcd's: what it reads, we write
+  const bool publish_bodies = obstacle_out.reads_bodies();
   std::filesystem::create_directories(out_dir);
 
   lfc::sim::VehicleSimConfig vc;
@@ -161,8 +217,28 @@ int run(int argc, char** argv) {
   lfc::dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file);
   lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> pose_writer(participant, cfg.dds.topics.mocap_pose,
                                                                           lfc::dds::QosClass::Stream);
-  lfc::dds::Writer<lfc_msgs::msg::ObstacleArrayPubSubType> obstacle_writer(participant, cfg.dds.topics.obstacles,
-                                                                           lfc::dds::QosClass::Stream);
+  std::unique_ptr<lfc::dds::Writer<lfc_msgs::msg::ObstacleArrayPubSubType>> obstacle_writer;
+  if (publish_array) {
+    obstacle_writer = std::make_unique<lfc::dds::Writer<lfc_msgs::msg::ObstacleArrayPubSubType>>(
+        participant, cfg.dds.topics.obstacles, lfc::dds::QosClass::Stream);
+  }
+  // Body b of dds.obstacles.bodies carries scenario obstacle (id - 1) (checked at load).
+  std::vector<std::unique_ptr<lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType>>> body_writers;
+  std::vector<std::size_t> body_obstacle;
+  if (publish_bodies) {
+    for (const auto& b : obstacle_out.bodies) {
+      body_writers.push_back(std::make_unique<lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType>>(
+          participant, b.topic, lfc::dds::QosClass::Stream));
+      body_obstacle.push_back(b.shape.id - 1);
+      const lfc::guidance::ObstacleState o = cfg.scenario.obstacles[b.shape.id - 1].sample(0.0);
+      if (std::abs(o.radius_m - b.shape.radius_m) > 1e-9 || std::abs(o.zone_radius_m - b.shape.detection_radius_m) > 1e-9) {
+        std::fprintf(stderr, "lfc-sim: warning: body %u on %s: radius_m %.3f / detection_radius_m %.3f, the scenario's "
+                     "obstacle %u has %.3f / %.3f (lfcd reads the body's from its own config)\n",
+                     b.shape.id, b.topic.c_str(), b.shape.radius_m, b.shape.detection_radius_m, b.shape.id, o.radius_m,
+                     o.zone_radius_m);
+      }
+    }
+  }
 
   std::ofstream traj(out_dir + "/sim_trajectory.csv");
   traj << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qw,qx,qy,qz,m0,m1,m2,m3,on_ground,min_clearance_m\n";
@@ -177,7 +253,13 @@ int run(int argc, char** argv) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::deque<PendingPose> pending;
+  std::deque<PendingPose> pending_bodies;
+  // Their own stream: the vehicle's noise is the same with or without bodies.
+  std::mt19937 body_rng(cfg.mocap.seed + 1);
+  std::normal_distribution<double> body_normal(0.0, 1.0);
+  std::uniform_real_distribution<double> body_uniform(0.0, 1.0);
   geometry_msgs::msg::PoseStamped pose_msg;
+  geometry_msgs::msg::PoseStamped body_msg;
   lfc_msgs::msg::ObstacleArray obstacle_msg;
 
   // I/O ticks at io_rate_hz (bus in/out, mocap capture); the plant and the onboard attitude loop
@@ -192,11 +274,23 @@ int run(int argc, char** argv) {
   std::int64_t next_tick = t0_ns, next_mocap = t0_ns, next_obstacles = t0_ns, next_traj = t0_ns;
   double takeoff_s = -1.0;
   double min_clearance_m = std::numeric_limits<double>::infinity();
-  std::uint64_t published = 0, dropped = 0;
+  std::uint64_t published = 0, dropped = 0, arrays_published = 0, body_poses_published = 0;
+  // The obstacles' motion clock: from the start, or from the obstacles_start command.
+  bool obstacles_moving = cfg.obstacles_clock == lfc::sim::ObstacleClock::kStart;
+  double obstacles_t0_s = 0.0;
+  bool bodies_publishing = true;
   lfc::sim::MotorSource last_source = lfc::sim::MotorSource::kNone;
   std::fprintf(stderr, "lfc-sim: %s on %s, mocap %s at %.0f Hz (+%.1f ms), %zu obstacle(s), %zu scheduled fault(s)\n",
                cfg.scenario.vehicle.name.c_str(), cfg.can.interface.c_str(), cfg.dds.topics.mocap_pose.c_str(),
                cfg.mocap.rate_hz, cfg.mocap.latency_ms, cfg.scenario.obstacles.size(), cfg.faults.size());
+  std::fprintf(stderr, "lfc-sim: obstacles as %s%s%s, %s\n", publish_array ? cfg.dds.topics.obstacles.c_str() : "",
+               publish_array && publish_bodies ? " and " : "",
+               publish_bodies ? (std::to_string(body_writers.size()) + " mocap bod" + (body_writers.size() == 1 ? "y" : "ies")).c_str() : "",
+               obstacles_moving ? "moving from the start" : "resting until obstacles_start");
+  for (std::size_t i = 0; i < body_writers.size(); ++i) {
+    std::fprintf(stderr, "lfc-sim: obstacle %zu as mocap body %u on %s\n", body_obstacle[i] + 1,
+                 obstacle_out.bodies[i].shape.id, obstacle_out.bodies[i].topic.c_str());
+  }
 
   while (!g_stop.load()) {
     sleep_until_ns(next_tick);
@@ -221,6 +315,20 @@ int run(int argc, char** argv) {
       faults.push_back({cmd, t_s, cmd.duration_s > 0 ? t_s + cmd.duration_s : std::numeric_limits<double>::infinity()});
     }
     if (inbox.clear.exchange(false)) faults.clear();
+    if (inbox.obstacles_start.exchange(false)) {
+      if (obstacles_moving) {
+        std::fprintf(stderr, "lfc-sim: t=%.2f obstacles_start: already moving\n", t_s);
+      } else {
+        obstacles_moving = true;
+        obstacles_t0_s = t_s;
+        std::fprintf(stderr, "lfc-sim: t=%.2f obstacles start moving\n", t_s);
+      }
+    }
+    const double obstacle_t_s = obstacles_moving ? t_s - obstacles_t0_s : 0.0;
+    if (const int on = inbox.bodies_on.exchange(-1); on >= 0 && (on == 1) != bodies_publishing) {
+      bodies_publishing = on == 1;
+      std::fprintf(stderr, "lfc-sim: t=%.2f obstacle bodies %s\n", t_s, bodies_publishing ? "publishing again" : "silent");
+    }
     bool dropout = false, nan_pose = false;
     double extra_latency_ms = 0.0, jump_m = 0.0;
     std::array<bool, 4> esc_failed{};
@@ -259,7 +367,7 @@ int run(int argc, char** argv) {
 
     const lfc::model::QuadState& s = vehicle.state();
     for (const auto& o : cfg.scenario.obstacles) {
-      min_clearance_m = std::min(min_clearance_m, o.sample(t_s).clearance_m(s.pos_W_m));
+      min_clearance_m = std::min(min_clearance_m, o.sample(obstacle_t_s).clearance_m(s.pos_W_m));
     }
 
     // Mocap: capture now, publish after the latency.
@@ -283,6 +391,19 @@ int run(int argc, char** argv) {
                      .normalized();
         pending.push_back(p);
       }
+      // The obstacle bodies, captured with the vehicle (one mocap frame): same latency and noise,
+      // their own dropouts; a mocap dropout fault silences the whole system.
+      for (std::size_t b = 0; b < body_writers.size(); ++b) {
+        if (!bodies_publishing || dropout || body_uniform(body_rng) < cfg.mocap.dropout_probability) continue;
+        PendingPose p;
+        p.capture_realtime_ns = lfc::realtime_now_ns();
+        p.publish_ns = now_ns + static_cast<std::int64_t>((cfg.mocap.latency_ms + extra_latency_ms) * 1e6);
+        const Eigen::Vector3d noise(body_normal(body_rng), body_normal(body_rng), body_normal(body_rng));
+        p.pos_W_m = cfg.scenario.obstacles[body_obstacle[b]].sample(obstacle_t_s).pos_W_m + cfg.mocap.noise_pos_m * noise;
+        p.q_WB = Eigen::Quaterniond::Identity();
+        p.body = b;
+        pending_bodies.push_back(p);
+      }
     }
     while (!pending.empty() && pending.front().publish_ns <= now_ns) {
       const PendingPose& p = pending.front();
@@ -291,28 +412,24 @@ int run(int argc, char** argv) {
       ++published;
       pending.pop_front();
     }
-    if (now_ns >= next_obstacles && !cfg.scenario.obstacles.empty()) {
+    while (!pending_bodies.empty() && pending_bodies.front().publish_ns <= now_ns) {
+      const PendingPose& p = pending_bodies.front();
+      lfc::dds::to_msg(p.pos_W_m, p.q_WB, p.capture_realtime_ns, cfg.dds.world_frame_id, body_msg);
+      body_writers[p.body]->write(body_msg);
+      ++body_poses_published;
+      pending_bodies.pop_front();
+    }
+    if (obstacle_writer && now_ns >= next_obstacles && !cfg.scenario.obstacles.empty()) {
       next_obstacles = now_ns + obstacle_period_ns;
       lfc::dds::ObstacleSet set;
       set.stamp_ns = now_ns;
-      const auto& lfc_cfg = cfg.scenario.gains.lfc;
       for (std::size_t i = 0; i < cfg.scenario.obstacles.size() && i < lfc::dds::kMaxObstacles; ++i) {
-        const lfc::guidance::ObstacleState o = cfg.scenario.obstacles[i].sample(t_s);
-        lfc::Obstacle& d = set.items[set.count++];
-        d.id = static_cast<std::uint32_t>(i + 1);
-        d.pos_W_m = lfc::arr(o.pos_W_m);
-        d.vel_W_mps = lfc::arr(o.vel_W_mps);
-        d.shape = o.shape == lfc::guidance::Shape::sphere ? lfc::dds::ObstacleShape::Sphere
-                                                          : lfc::dds::ObstacleShape::Cylinder;
-        d.radius_m = o.radius_m;
-        d.height_m = std::isfinite(o.half_height_m) ? 2.0 * o.half_height_m : 100.0;
-        d.detection_radius_m = o.zone_radius_m;
-        d.zone_gain_mps = lfc::arr(lfc_cfg.field_amplitude_mps);
-        d.zone_extent_m = lfc::arr(Eigen::Vector3d::Constant((o.zone_radius_m - o.radius_m) / lfc_cfg.zone_sigmas));
-        d.stamp_ns = now_ns;
+        set.items[set.count++] = obstacle_of(cfg.scenario.obstacles[i].sample(obstacle_t_s),
+                                             static_cast<std::uint32_t>(i + 1), cfg.scenario.gains.lfc, now_ns);
       }
       lfc::dds::to_msg(set, cfg.dds.world_frame_id, obstacle_msg);
-      obstacle_writer.write(obstacle_msg);
+      obstacle_writer->write(obstacle_msg);
+      ++arrays_published;
     }
     if (now_ns >= next_traj) {
       next_traj = now_ns + traj_period_ns;
@@ -340,6 +457,9 @@ int run(int argc, char** argv) {
       {"max_touchdown_speed_mps", lfc::json::number(vehicle.max_touchdown_speed_mps())},
       {"mocap_published", published},
       {"mocap_dropped", dropped},
+      {"obstacle_source", lfc::dds::to_string(obstacle_out.source)},
+      {"obstacle_arrays_published", arrays_published},
+      {"obstacle_body_poses_published", body_poses_published},
       {"can_rx_attitude_setpoints", bus.stats().rx_attitude_setpoints},
       {"can_rx_raw_commands", bus.stats().rx_raw_commands},
       {"can_rx_malformed", bus.rx_stats().malformed()},

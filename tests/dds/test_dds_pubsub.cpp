@@ -319,6 +319,62 @@ TEST(Obstacles, ArrayAndMocapBodiesMergeAndBadArraysAreRejectedByName) {
   EXPECT_EQ(out.items[0].radius_m, 0.2) << "the previous array stays";
 }
 
+TEST(Obstacles, SourceBodiesReadsTheBodiesOnlyAndDropsAStaleOne) {
+  const int domain = test_domain();
+  Participant p(domain, default_qos_file());
+  const auto yaml = lfc::config::Section::load_string(
+      "source: bodies\nbody_timeout_ms: 200\n"
+      "bodies:\n  - {topic: rt/lfc_test/box/pose, id: 7, shape: sphere, radius_m: 0.2,\n"
+      "     detection_radius_m: 0.6, zone_gain_mps: [6, 6, 1], zone_extent_m: [0.18, 0.18, 0.18]}\n",
+      "obstacles.yaml");
+  ObstacleInput input(p, "rt/lfc_test/obstacles2", obstacle_input_config_from_section(yaml), mocap::MocapConfig{});
+  Participant other(domain, default_qos_file());
+  Writer<lfc_msgs::msg::ObstacleArrayPubSubType> arrays(other, "rt/lfc_test/obstacles2", QosClass::Stream);
+  Writer<geometry_msgs::msg::PoseStampedPubSubType> box(other, "rt/lfc_test/box/pose", QosClass::Stream);
+  ASSERT_TRUE(box.wait_for_readers(1, 5000));
+  ASSERT_TRUE(test::wait_until([&] { return input.matched_body_writers(0) == 1; }, 10000));
+  EXPECT_EQ(input.matched_array_writers(), 0) << "source: bodies makes no array reader";
+  ObstacleSet set;
+  set.count = 1;
+  set.items[0].id = 9;
+  set.items[0].radius_m = 0.3;
+  set.items[0].height_m = 2;
+  set.items[0].detection_radius_m = 0.7;
+  set.items[0].zone_extent_m = {0.2, 0.2, 0.2};
+  lfc_msgs::msg::ObstacleArray am;
+  to_msg(set, "world", am);
+  geometry_msgs::msg::PoseStamped pm;
+  ObstacleSet out;
+  ObstacleInput::PollResult r;
+  for (int i = 0; i < 1000 && r.bodies.appeared == 0; ++i) {
+    (void)arrays.write(am);
+    to_msg(Eigen::Vector3d(0.5, -0.5, 1), Eigen::Quaterniond::Identity(), lfc::realtime_now_ns(), "world", pm);
+    ASSERT_TRUE(box.write(pm));
+    r = input.poll(out, lfc::mono_now_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(r.bodies.appeared, 1u);
+  EXPECT_TRUE(r.changed);
+  ASSERT_EQ(out.count, 1u) << "the body only";
+  EXPECT_EQ(out.items[0].id, 7u);
+  EXPECT_EQ(out.items[0].shape, ObstacleShape::Sphere);
+  EXPECT_EQ(out.items[0].zone_gain_mps, (Vec3{6, 6, 1})) << "the zone's gain reaches the set";
+  EXPECT_EQ(input.accepted_arrays(), 0u);
+  // Silent for longer than body_timeout_ms: dropped, reported once.
+  const std::int64_t silent_from = lfc::mono_now_ns();
+  r = input.poll(out, silent_from + 100'000'000);
+  EXPECT_EQ(out.count, 1u) << "kept within the timeout";
+  EXPECT_EQ(r.bodies.dropped, 0u);
+  r = input.poll(out, silent_from + 300'000'000);
+  EXPECT_EQ(r.bodies.dropped, 1u);
+  EXPECT_TRUE(r.changed);
+  EXPECT_EQ(out.count, 0u);
+  r = input.poll(out, silent_from + 400'000'000);
+  EXPECT_EQ(r.bodies.dropped, 0u) << "once";
+  EXPECT_FALSE(r.changed);
+  EXPECT_EQ(input.body(0).drops(), 1u);
+}
+
 TEST(Qos, IncompatibleReliabilityIsDetectedByName) {
   const int domain = test_domain();
   Participant a(domain, default_qos_file());

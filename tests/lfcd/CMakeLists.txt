@@ -32,7 +32,7 @@ set_tests_properties(lfcd.systemd_verify PROPERTIES LABELS unit TIMEOUT 60)
 # judged by e2e/check_flight.sh (see its header for what each asserts). Serial: they share vcan0
 # and the DDS domain.
 if(TARGET lfcd AND "sim" IN_LIST LFC_COMPONENTS AND TARGET lfc-topic AND TARGET lfc-can)  # lfc-sim: tests/sim comes later
-  foreach(kind normal mocap_cut esc_lost kill daemon_killed sim_restart)
+  foreach(kind normal mocap_cut esc_lost kill daemon_killed sim_restart body_obstacle)
     add_test(NAME lfcd.e2e.flight.${kind}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/check_flight.sh $<TARGET_FILE_DIR:lfcd>
               ${CMAKE_CURRENT_BINARY_DIR}/e2e-${kind} ${kind})

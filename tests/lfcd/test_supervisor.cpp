@@ -172,7 +172,8 @@ TEST(RunStats, KeysInTheirOrderAndNullForNonFinite) {
   for (const auto& [k, v] : doc.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{"threads", "deadline_misses", "mocap_to_can_latency_us", "mission",
                                             "final_state", "alloc_guard", "mocap", "can", "ahrs_late_events",
-                                            "deadline_bursts", "commands_sent", "stop_commands_sent", "run_s"}));
+                                            "deadline_bursts", "commands_sent", "stop_commands_sent", "run_s",
+                                            "obstacles"}));
   // (Values are compared as C++ values: GoogleTest would print a json as a container.)
   EXPECT_EQ(doc["deadline_misses"].get<std::uint64_t>(), 4u) << "the threads' sum";
   EXPECT_EQ(doc["threads"][0]["name"].get<std::string>(), "pos\"1");
@@ -180,11 +181,38 @@ TEST(RunStats, KeysInTheirOrderAndNullForNonFinite) {
   EXPECT_EQ(doc["mission"]["min_clearance_m"].get<double>(), -1.0) << "no mission flown";
   EXPECT_EQ(doc["mocap_to_can_latency_us"]["p50"].get<double>(), 1.5);
   EXPECT_EQ(doc["final_state"].get<std::string>(), "DISARMED");
+  EXPECT_EQ(doc["obstacles"]["source"].get<std::string>(), "both");
+  EXPECT_TRUE(doc["obstacles"]["bodies"].is_array());
+  EXPECT_TRUE(doc["obstacles"]["bodies"].empty());
   const std::string text = json::dump(doc, 2);
   EXPECT_NE(text.find("\"duration_s\": null"), std::string::npos) << text;
   EXPECT_EQ(text.find(": nan"), std::string::npos) << text;
   EXPECT_NE(text.find("\"name\": \"pos\\\"1\""), std::string::npos) << "strings escaped";
   EXPECT_TRUE(json::Json::parse(text) == doc) << text;
+}
+
+TEST(RunStats, ObstacleBodiesWithTheirCountersInConfigurationOrder) {
+  RunStats r;
+  r.obstacles.source = "bodies";
+  r.obstacles.bodies.push_back({101, "rt/vrpn_mocap/pole/pose", {500, 490, 4, 6, 0, 0, 0}, 2, 1});
+  r.obstacles.bodies.push_back({7, "rt/vrpn_mocap/box/pose", {}, 0, 0});
+  const json::Json o = to_json(r)["obstacles"];
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : o.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"source", "arrays_accepted", "arrays_rejected", "bodies"}));
+  ASSERT_EQ(o["bodies"].size(), 2u);
+  const json::Json& b = o["bodies"][0];
+  keys.clear();
+  for (const auto& [k, v] : b.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"id", "topic", "received", "accepted", "rejected_nan", "rejected_jump",
+                                            "rejected_stale", "rejected_out_of_order", "rejected_future", "appeared",
+                                            "dropped"}));
+  EXPECT_EQ(b["id"].get<std::uint32_t>(), 101u);
+  EXPECT_EQ(b["topic"].get<std::string>(), "rt/vrpn_mocap/pole/pose");
+  EXPECT_EQ(b["accepted"].get<std::uint64_t>(), 490u);
+  EXPECT_EQ(b["rejected_jump"].get<std::uint64_t>(), 6u);
+  EXPECT_EQ(b["dropped"].get<std::uint64_t>(), 1u);
+  EXPECT_EQ(o["bodies"][1]["id"].get<std::uint32_t>(), 7u);
 }
 
 }  // namespace

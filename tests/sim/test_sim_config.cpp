@@ -38,6 +38,31 @@ TEST(SimConfig, Errors) {
   EXPECT_EQ(config_error("physics_rate_hz: 400\n"), "sim.yaml:1: scenario: required key is missing");
 }
 
+TEST(SimConfig, ObstaclesAsBodiesAndTheirClock) {
+  const std::string body =
+      "dds:\n  obstacles:\n    source: bodies\n    bodies:\n"
+      "      - {topic: rt/vrpn_mocap/obstacle1/pose, id: ID, shape: cylinder, radius_m: 0.35, height_m: 2.4,\n"
+      "         detection_radius_m: 0.75, zone_gain_mps: [6, 6, 0], zone_extent_m: [0.18, 0.18, 0.18]}\n";
+  std::string one = body;
+  one.replace(one.find("ID"), 2, "1");
+  const SimConfig c = SimConfig::from_section(
+      config::Section::load_string(kScenario + "obstacles_clock: command\n" + one, "sim.yaml"));
+  EXPECT_EQ(c.obstacles_clock, ObstacleClock::kCommand);
+  EXPECT_EQ(c.dds.obstacles.source, dds::ObstacleSource::Bodies);
+  ASSERT_EQ(c.dds.obstacles.bodies.size(), 1u);
+  EXPECT_FALSE(c.dds.obstacles.reads_array()) << "what lfcd would read is what lfc-sim publishes";
+  EXPECT_TRUE(c.dds.obstacles.reads_bodies());
+  EXPECT_EQ(SimConfig::from_section(config::Section::load_string(kScenario, "sim.yaml")).obstacles_clock,
+            ObstacleClock::kStart);
+  std::string two = body;
+  two.replace(two.find("ID"), 2, "2");
+  EXPECT_EQ(config_error(kScenario + two),
+            "sim.yaml:6: dds.obstacles.bodies[0].id: 2 names no obstacle of scenario experiment_arc (its 1 "
+            "obstacle(s) are ids 1..1, in file order)");
+  EXPECT_EQ(config_error(kScenario + "obstacles_clock: later\n"),
+            "sim.yaml:2: obstacles_clock: 'later' is not one of: start, command");
+}
+
 TEST(SimConfig, ScheduledFault) {
   const SimConfig c = SimConfig::from_section(config::Section::load_string(
       kScenario + "faults: [{kind: mocap_dropout, start_s: 10, duration_s: 2, from: takeoff}]\n", "sim.yaml"));

@@ -12,6 +12,10 @@
 //       input_frame: enu                  # enu (ROS) | ned
 //       stamp_mode: synced                # synced | estimate_offset | receive_time
 //       ...                               # every mocap::MocapConfig field, same names and units
+//     obstacles:                          # lfc/dds/obstacle_input.hpp
+//       source: both                      # array | bodies | both
+//       body_timeout_ms: 500              # >= two mocap periods
+//       bodies: [{topic, id, shape, radius_m, height_m, detection_radius_m, zone_gain_mps, zone_extent_m}]
 //     commands:                           # CommandLimits fields
 //       max_altitude_m: 3.0
 
@@ -47,13 +51,14 @@ struct DdsConfig {
   TopicNames topics;
   mocap::MocapConfig mocap;  // dds.mocap (lfc/mocap/filter.hpp)
   CommandLimits command_limits;
-  ObstacleInputConfig obstacles;  // dds.obstacles: obstacle rigid bodies from the mocap
+  ObstacleInputConfig obstacles;  // dds.obstacles: the ObstacleArray and/or obstacle rigid bodies from the mocap
   std::string world_frame_id = "world";  // header.frame_id of published poses
   std::string body_frame_id = "base_link";
 
   /// Defaults (domain 0, the source tree's config/qos/lfc_qos.xml).
   static DdsConfig defaults();
-  /// Reads a `dds` section; finish() is called on it and its `mocap` and `commands` children.
+  /// Reads a `dds` section; finish() is called on it and its `mocap`, `obstacles` and `commands`
+  /// children.
   static DdsConfig from_section(const lfc::config::Section& dds);
 };
 

@@ -55,16 +55,27 @@ struct CanSimConfig {
   double setpoint_timeout_ms = 200.0;
 };
 
+/// When the scenario's obstacles start moving (their motion's t = 0).
+enum class ObstacleClock : std::uint8_t {
+  kStart,    ///< at lfc-sim's start (as offline)
+  kCommand,  ///< at the `obstacles_start` line on stdin; until then they rest at their t = 0 state
+};
+
 struct SimConfig {
   std::string file;
   scenario::Scenario scenario;     ///< vehicle, gains (onboard attitude loop), obstacles, start
   double ground_z_m = 0.0;
   double physics_rate_hz = 400.0;  ///< plant and onboard attitude loop
   double io_rate_hz = 100.0;       ///< bus and mocap ticks (physics runs substeps in between)
-  double obstacles_rate_hz = 10.0;
+  double obstacles_rate_hz = 10.0;  ///< ObstacleArray publication (bodies go at mocap.rate_hz)
+  ObstacleClock obstacles_clock = ObstacleClock::kStart;
   double trajectory_rate_hz = 50.0;
   MocapSimConfig mocap;
   CanSimConfig can;
+  /// lfcd's schema. dds.obstacles says what is published: source array | bodies | both (the
+  /// ObstacleArray at obstacles_rate_hz; each body of dds.obstacles.bodies as a PoseStamped on
+  /// its topic with the vehicle's mocap rate, latency and noise; body id k is the scenario's
+  /// k-th obstacle, as in the array).
   dds::DdsConfig dds;
   std::vector<Fault> faults;
 

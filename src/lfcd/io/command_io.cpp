@@ -1,10 +1,13 @@
 #include "command_io.hpp"
 
+#include "lfc/common/clock.hpp"
 #include "lfc/dds/conversions.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 
 namespace lfc::lfcd {
 
@@ -12,7 +15,7 @@ CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, 
                      AnswerQueue& answers, rt::LatestValue<ObstacleSet>& obstacles,
                      rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
     : commands_in_(participant, config.dds.topics, dds::CommandLimits{}),
-      obstacles_in_(participant, config.dds.topics.obstacles, dds::QosClass::Stream),
+      obstacles_in_(participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
       mission_name_(config.mission_name),
       commands_(commands),
       answers_(answers),
@@ -21,13 +24,28 @@ CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, 
       can_wake_(can_wake) {
   override_.write(ov_);
   waitset_.attach_condition(commands_in_.condition());
-  auto& obstacle_condition = obstacles_in_.get()->get_statuscondition();
-  obstacle_condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
-  waitset_.attach_condition(obstacle_condition);
+  obstacles_in_.attach(waitset_);
   waitset_.attach_condition(wake_);
+  body_rejects_logged_.assign(obstacles_in_.body_count(), 0);
+  body_reject_log_ns_.assign(obstacles_in_.body_count(), 0);
+  const dds::ObstacleInputConfig& oc = obstacles_in_.config();
+  std::string bodies;
+  for (std::size_t i = 0; i < obstacles_in_.body_count(); ++i) {
+    const dds::ObstacleBodyConfig& b = obstacles_in_.body_config(i);
+    bodies += (i == 0 ? "" : ", ") + std::to_string(b.shape.id) + " on " + b.topic;
+  }
+  spdlog::info("obstacles: source {}: array {}, {} bod{}{}{} (body_timeout_ms {}){}", dds::to_string(oc.source),
+               oc.reads_array() ? config.dds.topics.obstacles : std::string("not read"), obstacles_in_.body_count(),
+               obstacles_in_.body_count() == 1 ? "y" : "ies", bodies.empty() ? "" : ": ", bodies, oc.body_timeout_ms,
+               oc.source == dds::ObstacleSource::Array && !oc.bodies.empty()
+                   ? " (" + std::to_string(oc.bodies.size()) + " configured bodies not read)"
+                   : std::string());
 }
 
-CommandIo::~CommandIo() { stop(); }
+CommandIo::~CommandIo() {
+  stop();
+  obstacles_in_.detach(waitset_);
+}
 
 void CommandIo::start() { thread_ = std::thread([this] { loop(); }); }
 
@@ -44,16 +62,52 @@ void CommandIo::set_shutdown() noexcept {
 }
 
 void CommandIo::poll_obstacles() {
-  eprosima::fastdds::dds::SampleInfo info;
-  while (obstacles_in_.take(obstacle_msg_, info)) {
-    if (!info.valid_data) continue;
-    dds::ObstacleSet set;
-    const char* why = dds::obstacles_from_msg(obstacle_msg_, set);
-    if (why != nullptr) {
-      if (bad_obstacles_++ % 50 == 0) spdlog::warn("obstacles: array ignored: {} ({} so far)", why, bad_obstacles_);
-      continue;
+  const std::int64_t now = mono_now_ns();
+  const dds::ObstacleInput::PollResult r = obstacles_in_.poll(obstacle_set_, now);
+  if (r.array_rejected && bad_arrays_logged_++ % 50 == 0) {
+    spdlog::warn("obstacles: array ignored: {} ({} so far)", obstacles_in_.last_error(), obstacles_in_.rejected_arrays());
+  }
+  for (std::size_t i = 0; i < obstacles_in_.body_count(); ++i) {
+    const std::uint64_t bit = std::uint64_t{1} << i;
+    const mocap::ObstacleBody& b = obstacles_in_.body(i);
+    const dds::ObstacleBodyConfig& c = obstacles_in_.body_config(i);
+    if ((r.bodies.dropped & bit) != 0) {
+      spdlog::warn("obstacles: body {} ({}) dropped: no pose for {:.0f} ms (dds.obstacles.body_timeout_ms {})", c.shape.id,
+                   c.topic, static_cast<double>(now - b.last_pose_ns()) * 1e-6, obstacles_in_.config().body_timeout_ms);
     }
-    obstacles_.write(set);  // as taken: one obstacle form from DDS to the guidance's edge
+    if ((r.bodies.appeared & bit) != 0) {
+      const Vec3& p = b.obstacle().pos_W_m;
+      spdlog::info("obstacles: body {} ({}) {} at ({:.2f}, {:.2f}, {:.2f}) m", c.shape.id, c.topic,
+                   b.appearances() == 1 ? "receiving" : "back", p[0], p[1], p[2]);
+    }
+    const std::uint64_t rejected = b.rejected();
+    if (rejected > body_rejects_logged_[i] && now - body_reject_log_ns_[i] >= 1'000'000'000LL) {
+      const mocap::MocapCounters& k = b.counters();
+      spdlog::warn("obstacles: body {} ({}): {} samples rejected ({} in total: nan {}, jump {}, stale {}, "
+                   "out_of_order {}, future {})",
+                   c.shape.id, c.topic, rejected - body_rejects_logged_[i], rejected, k.rejected_nan.load(),
+                   k.rejected_jump.load(), k.rejected_stale.load(), k.rejected_out_of_order.load(),
+                   k.rejected_future.load());
+      body_rejects_logged_[i] = rejected;
+      body_reject_log_ns_[i] = now;
+    }
+  }
+  // As merged: one obstacle form from DDS to the guidance's edge.
+  if (r.changed) obstacles_.write(obstacle_set_);
+}
+
+void CommandIo::log_obstacle_summary() const {
+  const dds::ObstacleInputConfig& oc = obstacles_in_.config();
+  if (oc.reads_array()) {
+    spdlog::info("obstacles: {} arrays accepted, {} rejected", obstacles_in_.accepted_arrays(),
+                 obstacles_in_.rejected_arrays());
+  }
+  for (std::size_t i = 0; i < obstacles_in_.body_count(); ++i) {
+    const mocap::ObstacleBody& b = obstacles_in_.body(i);
+    const mocap::MocapCounters& k = b.counters();
+    spdlog::info("obstacles: body {} ({}): {} poses received, {} accepted, {} rejected, appeared {}, dropped {} time(s)",
+                 obstacles_in_.body_config(i).shape.id, obstacles_in_.body_config(i).topic, k.received.load(),
+                 k.accepted.load(), b.rejected(), b.appearances(), b.drops());
   }
 }
 
@@ -102,8 +156,14 @@ void CommandIo::loop() {
       answers_.pop();
     }
     poll_obstacles();
+    // At most 100 ms, and no later than the next live body's expiry (its drop is on time).
+    std::int64_t wait_ns = 100'000'000;
+    const std::int64_t expiry = obstacles_in_.next_expiry_ns();
+    if (expiry != std::numeric_limits<std::int64_t>::max()) {
+      wait_ns = std::clamp(expiry - mono_now_ns() + 1'000'000, std::int64_t{1'000'000}, wait_ns);
+    }
     eprosima::fastdds::dds::ConditionSeq active;
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
     wake_.set_trigger_value(false);
   }
 }

@@ -6,17 +6,23 @@
 //     CAN interface at once, so the stop does not wait for the next mocap sample;
 //   - answers from the state machine -> rt/lfc/command_ack (with the reason when rejected); an
 //     accepted disarm clears the kill override;
-//   - rt/lfc/obstacles -> ObstacleSet (bad arrays are reported and ignored).
+//   - obstacles (dds::ObstacleInput, dds.obstacles.source): the ObstacleArray on rt/lfc/obstacles
+//     (bad arrays are reported and ignored) and/or the obstacle bodies' PoseStamped topics
+//     (dds.obstacles.bodies; each through the vehicle's mocap filter), merged into the
+//     ObstacleSet the reference generator reads; written whenever it changes. A body without a
+//     pose for dds.obstacles.body_timeout_ms is dropped with one log line; its first pose, and its
+//     return, are logged too; rejected body samples are counted and logged at most once a second
+//     per body. This thread is not real-time: its log lines go to spdlog directly.
 // Threading: its own std::thread, blocked on a DDS WaitSet (commands, obstacles, a guard for
-// shutdown), so a command is handled as soon as it arrives; start()/stop() from main.
+// shutdown; woken in time for the next body to expire), so a command is handled as soon as it
+// arrives; start()/stop() from main. obstacles() may be read once the thread is stopped.
 
 #include "lfc/dds/command_subscriber.hpp"
 #include "lfc/dds/entities.hpp"
+#include "lfc/dds/obstacle_input.hpp"
 #include "lfc/lfcd/daemon_config.hpp"
 #include "lfc/rt/event.hpp"
 #include "threads/reference_generator/reference_generator.hpp"
-
-#include "lfc_msgs/msg/ObstacleArrayPubSubTypes.h"
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -24,6 +30,7 @@
 #include <atomic>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace lfc::lfcd {
 
@@ -40,13 +47,17 @@ class CommandIo {
   void stop();
   /// The override (kill / shutdown) as last written here; the supervisor sets shutdown.
   void set_shutdown() noexcept;
+  /// The obstacle input (counters, bodies); read it after stop().
+  [[nodiscard]] const dds::ObstacleInput& obstacles() const noexcept { return obstacles_in_; }
+  /// One line per body (and the array) with what arrived over the run; after stop().
+  void log_obstacle_summary() const;
 
  private:
   void loop();
   void poll_obstacles();
 
   dds::CommandSubscriber commands_in_;
-  dds::Reader<lfc_msgs::msg::ObstacleArrayPubSubType> obstacles_in_;
+  dds::ObstacleInput obstacles_in_;
   std::string mission_name_;
   CommandQueue& commands_;
   AnswerQueue& answers_;
@@ -59,8 +70,10 @@ class CommandIo {
   std::thread thread_;
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::GuardCondition wake_;
-  lfc_msgs::msg::ObstacleArray obstacle_msg_;
-  std::uint64_t bad_obstacles_ = 0;
+  ObstacleSet obstacle_set_{};
+  std::uint64_t bad_arrays_logged_ = 0;
+  std::vector<std::uint64_t> body_rejects_logged_;  // per body, sized at construction
+  std::vector<std::int64_t> body_reject_log_ns_;
 };
 
 }  // namespace lfc::lfcd

@@ -77,6 +77,25 @@ Json to_json(const RunStats& r) {
   doc["commands_sent"] = r.commands_sent;
   doc["stop_commands_sent"] = r.stop_commands_sent;
   doc["run_s"] = number(r.run_s);
+  Json bodies = Json::array();
+  for (const ObstacleBodyRunStats& b : r.obstacles.bodies) {
+    Json body = {{"id", b.id},
+                 {"topic", b.topic},
+                 {"received", b.samples.received},
+                 {"accepted", b.samples.accepted},
+                 {"rejected_nan", b.samples.rejected_nan},
+                 {"rejected_jump", b.samples.rejected_jump},
+                 {"rejected_stale", b.samples.rejected_stale},
+                 {"rejected_out_of_order", b.samples.rejected_out_of_order},
+                 {"rejected_future", b.samples.rejected_future},
+                 {"appeared", b.appeared},
+                 {"dropped", b.dropped}};
+    bodies.push_back(std::move(body));
+  }
+  doc["obstacles"] = {{"source", r.obstacles.source},
+                      {"arrays_accepted", r.obstacles.arrays_accepted},
+                      {"arrays_rejected", r.obstacles.arrays_rejected},
+                      {"bodies", std::move(bodies)}};
   return doc;
 }
 

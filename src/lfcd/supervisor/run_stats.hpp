@@ -11,7 +11,10 @@
 //   mocap {received, accepted, rejected_nan, rejected_jump, rejected_stale,
 //          rejected_out_of_order, rejected_future},
 //   can {rx_malformed, rx_foreign, rx_incomplete}, ahrs_late_events, deadline_bursts,
-//   commands_sent, stop_commands_sent, run_s
+//   commands_sent, stop_commands_sent, run_s,
+//   obstacles {source, arrays_accepted, arrays_rejected,
+//              bodies [{id, topic, received, accepted, rejected_nan, rejected_jump,
+//                       rejected_stale, rejected_out_of_order, rejected_future, appeared, dropped}]}
 // Times in us are whole microseconds (truncated), except the latency's (fractional). A
 // non-finite figure is null.
 //
@@ -63,6 +66,23 @@ struct CanRunStats {
   std::uint64_t rx_incomplete = 0;
 };
 
+/// One obstacle body over the run (its processor's counters and the stale-body rule's events).
+struct ObstacleBodyRunStats {
+  std::uint32_t id = 0;
+  std::string topic;
+  MocapRunStats samples;  ///< received, accepted and each rejection, as for the vehicle
+  std::uint64_t appeared = 0;
+  std::uint64_t dropped = 0;
+};
+
+/// What the obstacle input took (dds.obstacles).
+struct ObstacleRunStats {
+  std::string source = "both";  ///< dds.obstacles.source
+  std::uint64_t arrays_accepted = 0;
+  std::uint64_t arrays_rejected = 0;
+  std::vector<ObstacleBodyRunStats> bodies;  ///< the bodies read, in configuration order
+};
+
 struct RunStats {
   std::vector<ThreadRunStats> threads;
   rt::HistogramSummary mocap_to_can_latency;
@@ -77,6 +97,7 @@ struct RunStats {
   std::uint64_t commands_sent = 0;
   std::uint64_t stop_commands_sent = 0;
   double run_s = 0.0;
+  ObstacleRunStats obstacles;
 };
 
 /// The document described above (deadline_misses is the threads' sum).

@@ -18,6 +18,15 @@
 #                  200 ms command timeout plus one 100 ms esc.Status period and 100 ms of slack
 #   sim_restart    lfc-sim killed on the ground and started again: lfcd stays up, reports mocap
 #                  and the flight controller lost and back, refuses to arm meanwhile, then flies
+#   body_obstacle  config/sim-scenarios/hover_moving_body_sil instead: a hover while a column
+#                  crosses 0.4 m from the hover point, seen by lfcd ONLY as a mocap body
+#                  (LFC_SIL_OBSTACLES=bodies: lfcd reads dds.obstacles.source bodies, lfc-sim
+#                  publishes no ObstacleArray): clearance above the vehicle's body radius, the
+#                  vehicle moved aside from the hover point (> 0.2 m), landed, touchdown < 0.5
+#                  m/s, no heap allocation in the RT loops; the body received and accepted
+#                  (lfcd's stats and log), no array published or taken, lfcd's own view of the
+#                  obstacle (trajectory.csv) moving with it, the avoidance field active (V_ob),
+#                  and the body dropped with one log line when its poses stop after the mission
 set -uo pipefail
 bin=$1 out=$2 kind=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -30,6 +39,7 @@ case "$kind" in
   kill) LFC_SIL_END=kill LFC_SIL_BUS_LOG=1 "$here/sil-flight.sh" "$bin" "$out" ;;
   daemon_killed) LFC_SIL_END=kill_daemon LFC_SIL_BUS_LOG=1 "$here/sil-flight.sh" "$bin" "$out" ;;
   sim_restart) LFC_SIL_END=sim_restart "$here/sil-flight.sh" "$bin" "$out" ;;
+  body_obstacle) LFC_SIL_SCENARIO=hover_moving_body_sil LFC_SIL_OBSTACLES=bodies "$here/sil-flight.sh" "$bin" "$out" ;;
   *) echo "unknown kind $kind" >&2; exit 2 ;;
 esac
 rc=$?
@@ -75,6 +85,33 @@ case "$kind" in
     check "unknown command kind rejected with its reason" "grep -q 'rejected: unknown command kind 77' $out/commands.out"
     check "unknown trajectory rejected with its reason" "grep -q \"rejected: unknown trajectory 'no_such_trajectory'\" $out/commands.out"
     check "arm while flying rejected with its reason" "grep -q 'rejected: only allowed when DISARMED' $out/commands.out"
+    ;;
+  body_obstacle)
+    landing_checks
+    check "mission flown" "[ \"\$(jq .mission.flown $d)\" = true ]"
+    clearance=$(jq .min_clearance_m $s) radius=$(jq .body_radius_m $s)
+    check "clearance $clearance m stayed above the body radius $radius m" "lt $radius $clearance"
+    # The encounter happened and was avoided: held at the hover point the vehicle would keep only
+    # 0.05 m of clearance (the column's axis passes 0.4 m from it); it moved aside instead
+    # (lfc-scenario offline, same scenario: max deviation 0.45 m, min clearance 0.49 m).
+    deviation=$(jq .mission.max_deviation_m $d)
+    check "moved aside from the hover point (max deviation $deviation m > 0.2)" "lt 0.2 $deviation"
+    own=$(jq .mission.min_clearance_m $d)
+    check "lfcd's mission saw the body: its own min clearance to it $own m (< 1; 1e9 with no obstacle)" "lt $own 1"
+    check "seen only as a body: lfcd read source $(jq -r .obstacles.source $d)" "[ \"\$(jq -r .obstacles.source $d)\" = bodies ]"
+    check "no ObstacleArray published ($(jq .obstacle_arrays_published $s)) or taken ($(jq .obstacles.arrays_accepted $d))" \
+      "[ \"\$(jq .obstacle_arrays_published $s)\" = 0 ] && [ \"\$(jq .obstacles.arrays_accepted $d)\" = 0 ]"
+    accepted=$(jq '.obstacles.bodies[0].accepted // 0' $d)
+    check "body 1 poses accepted by lfcd ($accepted of $(jq .obstacle_body_poses_published $s) published)" "[ $accepted -gt 1000 ]"
+    check "body reception logged" "grep -q 'obstacles: body 1 (rt/vrpn_mocap/obstacle1/pose) receiving' $out/lfcd.log"
+    # lfcd's own view of obstacle 0 (trajectory.csv obs0_x_m, column 20) while flying: the body's
+    # track, from x = 1.5 m past the hover point, not a constant.
+    obs_x=$(awk -F, 'NR > 1 { if (mn == "" || $20 < mn) mn = $20; if (mx == "" || $20 > mx) mx = $20 } END { print mn + 0, mx + 0 }' "$out/trajectory.csv")
+    check "lfcd's obstacle moved with the body (x from ${obs_x% *} to ${obs_x#* } m)" "lt ${obs_x% *} -0.5 && lt 1.0 ${obs_x#* }"
+    vob=$(awk -F, 'NR > 1 { v = sqrt($17 * $17 + $18 * $18 + $19 * $19); if (v > m) m = v } END { print m + 0 }' "$out/trajectory.csv")
+    check "the avoidance field acted (max |V_ob| $vob m/s > 0.05)" "lt 0.05 $vob"
+    check "the silent body dropped with one log line ($(grep -c 'dropped: no pose for' $out/lfcd.log))" \
+      "[ \"\$(grep -c 'obstacles: body 1 (rt/vrpn_mocap/obstacle1/pose) dropped: no pose for' $out/lfcd.log)\" = 1 ]"
     ;;
   sim_restart)
     landing_checks

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tests/lfcd/e2e/repeat-flights.sh BIN_DIR OUT_DIR RUNS [KIND...]: flies each SIL flight KIND
-# (default: all six of check_flight.sh) RUNS times, one after the other, and prints one line per
+# (default: all seven of check_flight.sh) RUNS times, one after the other, and prints one line per
 # flight and a pass count per kind. Run it where vcan0 exists, e.g.
 #   scripts/vcan-run --timeout 7200 -- tests/lfcd/e2e/repeat-flights.sh build/default/bin /tmp/rep 10
 # Each run keeps its folder (OUT_DIR/KIND-N); a failed run's check output is in OUT_DIR/KIND-N.txt.
@@ -9,7 +9,7 @@ set -uo pipefail
 bin=$1 out=$2 runs=$3
 shift 3
 kinds=("$@")
-[ ${#kinds[@]} -gt 0 ] || kinds=(normal mocap_cut esc_lost kill daemon_killed sim_restart)
+[ ${#kinds[@]} -gt 0 ] || kinds=(normal mocap_cut esc_lost kill daemon_killed sim_restart body_obstacle)
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
 declare -A passed

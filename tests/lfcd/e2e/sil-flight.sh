@@ -17,6 +17,15 @@
 #                       NaN mocap and a mocap jump, and out-of-range / not-allowed commands
 #   LFC_SIL_BUS_LOG=1   candump -L vcan0 into OUT_DIR/bus.log for the whole flight
 #   LFC_SIL_RECORD=1    MCAP recording of a few topics with lfc-topic
+#   LFC_SIL_OBSTACLES   as shipped (default: the ObstacleArray) | bodies: the scenario's obstacle 1
+#                       reaches lfcd only as the mocap body LFC_SIL_BODY (dds.obstacles.bodies of
+#                       both configs, lfcd's source: bodies, lfc-sim --obstacles bodies); the
+#                       obstacles rest until the mission starts (obstacles_clock: command,
+#                       `obstacles_start` when start_trajectory is accepted), and after the mission
+#                       the body's poses stop (`bodies_off`) until lfcd logs the body dropped
+#   LFC_SIL_BODY        that body's flow mapping (default: id 1 on rt/vrpn_mocap/obstacle1/pose, the
+#                       experiment's 0.35 m column, 2.4 m high, its 0.75 m zone and the default
+#                       gains' field: a = 6 m/s in x and y, c = (0.75 - 0.35) / 2.25 m)
 # Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
 # sim_trajectory.csv, commands.log (this script's steps and the session's ack lines),
 # events.env (wall-clock epoch seconds of the kill / daemon kill), bus.log, flight.mcap}.
@@ -64,6 +73,14 @@ lfcd_edits=(-e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#"
   lfcd_edits+=(-e "s@^mission: $scenario\$@mission: $scenario\nmission_duration_s: $LFC_SIL_MISSION_S@")
 sim_edits=(-e "s#^scenario: experiment_arc\$#scenario: $scenario#" -e "s#^  rate_hz: 100 #  rate_hz: $hz #"
            -e "s#^io_rate_hz: 100 #io_rate_hz: $hz #")
+obstacles=${LFC_SIL_OBSTACLES:-}
+sim_args=()
+if [ "$obstacles" = bodies ]; then
+  body=${LFC_SIL_BODY:-"{topic: rt/vrpn_mocap/obstacle1/pose, id: 1, shape: cylinder, radius_m: 0.35, height_m: 2.4, detection_radius_m: 0.75, zone_gain_mps: [6, 6, 0], zone_extent_m: [0.1778, 0.1778, 0.1778]}"}
+  lfcd_edits+=(-e "s@^    source: both @    source: bodies @" -e "s@^    bodies: \[\] @    bodies: [$body] @")
+  sim_edits+=(-e "s@^    bodies: \[\] @    bodies: [$body] @" -e "s@^obstacles_clock: start @obstacles_clock: command @")
+  sim_args=(--obstacles bodies)
+fi
 sed "${lfcd_edits[@]}" config/lfcd.yaml > "$out/lfcd.yaml"
 sed "${sim_edits[@]}" config/sim.yaml > "$out/sim.yaml"
 if [ -n "${LFC_SIL_RT_PRIORITY:-}" ]; then
@@ -91,6 +108,10 @@ line_of() {  # line_of FILE REGEX: the last matching line
   printf '%s' "$found"
 }
 epoch() { printf '%s' "$EPOCHREALTIME"; }
+if [ "$obstacles" = bodies ] && ! { has "$out/lfcd.yaml" '^    source: bodies' && has "$out/lfcd.yaml" "^    bodies: \[\{" &&
+                                     has "$out/sim.yaml" "^    bodies: \[\{" && has "$out/sim.yaml" '^obstacles_clock: command'; }; then
+  echo "sil-flight: LFC_SIL_OBSTACLES=bodies: config/lfcd.yaml or config/sim.yaml lost the lines it edits" >&2; exit 1
+fi
 
 # --- processes ---------------------------------------------------------------------------------
 # Read what starts mid-flight once now, so that its start does not go to the 9p root then.
@@ -118,7 +139,7 @@ sim_prio=${LFC_SIL_SIM_PRIORITY:-40}
 sim_sched=(chrt -f "$sim_prio")
 [ "$sim_prio" = 0 ] && sim_sched=()
 start_sim() {
-  "${sim_sched[@]}" "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" <&3 4>&- 5>&- >> "$out/sim.log" 2>&1 &
+  "${sim_sched[@]}" "$bin/lfc-sim" --config "$out/sim.yaml" --out "$out" "${sim_args[@]}" <&3 4>&- 5>&- >> "$out/sim.log" 2>&1 &
   sim=$!
 }
 start_sim
@@ -220,6 +241,7 @@ elif [ "$end" = kill_daemon ]; then
 else
   cmd start_trajectory --trajectory "$scenario"
   mission_start=$SECONDS
+  [ "$obstacles" = bodies ] && { echo "obstacles_start" >&3; log "obstacles start moving"; }
   if [ "${LFC_SIL_NOISE:-0}" = 1 ]; then
     nap 3
     log "noise: random extended frames on vcan0 every 50 ms from now on"
@@ -247,6 +269,11 @@ else
     # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
     mode_is "(MISSION -> HOLD|[A-Z]+ -> (LAND|DISARMED))" $((mission_s + 60)) || { log "mission never ended"; status=1; }
     if has "$out/lfcd.log" "transition MISSION -> HOLD" && ! has "$out/lfcd.log" "transition [A-Z]* -> (LAND|DISARMED)"; then
+      if [ "$obstacles" = bodies ]; then  # the stale-body rule, in HOLD (no avoidance there)
+        echo "bodies_off" >&3; log "obstacle bodies silent"
+        wait_log "obstacles: body [0-9]+ .* dropped: no pose for" 10 && log "lfcd reported: $(line_of "$out/lfcd.log" "dropped: no pose")" ||
+          { log "body drop not reported"; status=1; }
+      fi
       cmd land
     fi
     mode_is "[A-Z]* -> DISARMED" 90 && log "landed: DISARMED" || { log "never DISARMED"; status=1; }
