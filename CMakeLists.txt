@@ -12,8 +12,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every executable (daemon, tools, tests) lands in build/<preset>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Installed like any Debian software: /usr/bin, /etc/lfc, /usr/share/lfc (cmake/LfcInstall.cmake).
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix" FORCE)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(LfcOptions)
+include(LfcInstall)
 include(LfcWarnings)
 
 find_package(Threads REQUIRED)
@@ -48,3 +54,5 @@ foreach(component IN LISTS LFC_ALL_COMPONENTS)
 endforeach()
 
 add_subdirectory(tests/harness)
+add_subdirectory(tests/install)
+lfc_install_rules()

@@ -19,6 +19,8 @@ function(lfc_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   lfc_target_warnings(${name})
+  # Tests find their own inputs in the checkout; the programs never do (config::data_dir()).
+  target_compile_definitions(${name} PRIVATE LFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()

@@ -116,6 +116,7 @@ void check_parsed(const cli::Parsed& p, const CLI::App& app, const std::string& 
 /// publish ...`, which the run starts itself) or the usage.
 struct CommandLine {
   bool help = false;
+  bool version = false;  ///< --version was given (and printed)
   bool publish = false;
   Options options;
   PublisherArgs publisher;
@@ -148,7 +149,8 @@ CommandLine parse_command_line(int argc, char** argv) {
   publish->add_option("--log-stamps", pub_log_stamps);
   const cli::Parsed parsed = cli::parse(app, argc, argv);
   line.help = parsed.help;
-  if (line.help) return line;
+  line.version = parsed.version;
+  if (line.help || line.version) return line;
   line.publish = publish->parsed();
   check_parsed(parsed, app, line.publish ? "publish" : "");
   if (line.publish) {
@@ -364,6 +366,7 @@ int main(int argc, char** argv) {
   using namespace lfc::bench;
   try {
     const CommandLine line = parse_command_line(argc, argv);
+    if (line.version) return 0;
     if (line.help) {
       std::fputs(kUsage, stdout);
       return 0;

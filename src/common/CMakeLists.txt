@@ -8,5 +8,5 @@ target_include_directories(lfc_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # CLI11 and nlohmann-json.
 target_link_libraries(lfc_common PUBLIC yaml-cpp Eigen3::Eigen CLI11::CLI11 nlohmann_json::nlohmann_json)
 lfc_target_warnings(lfc_common)
-# Where the config/ folder lives, for tools that resolve names like "ardrone2".
-target_compile_definitions(lfc_common PUBLIC LFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# --version of every program (lfc::cli::configure).
+target_compile_definitions(lfc_common PRIVATE LFC_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,7 @@
 #include "lfc/common/cli.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <utility>
 
 namespace lfc::cli {
@@ -23,7 +24,10 @@ std::string option_named_in(const CLI::App& app, const std::string& message) {
 
 }  // namespace
 
+const char* version() noexcept { return LFC_VERSION; }
+
 void configure(CLI::App& app) {
+  app.set_version_flag("--version", app.get_name() + " " + LFC_VERSION);
   app.allow_extras();
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
@@ -37,6 +41,9 @@ Parsed parse(CLI::App& app, std::vector<std::string> words) {
   Parsed p;
   try {
     app.parse(words);
+  } catch (const CLI::CallForVersion& e) {
+    std::printf("%s\n", e.what());
+    p.version = true;
   } catch (const CLI::CallForHelp&) {
     p.help = true;
   } catch (const CLI::CallForAllHelp&) {

@@ -1,8 +1,11 @@
 #include "lfc/common/config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 namespace lfc::config {
 namespace {
@@ -192,18 +195,42 @@ void Section::finish() const {
   }
 }
 
-std::string resolve_named_file(const std::string& name, const std::string& folder,
-                               const std::string& referring_file, const std::string& key) {
+std::string data_dir() {
   namespace fs = std::filesystem;
+  const char* env = std::getenv("LFC_DATA_DIR");
+  if (env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "/usr/share/lfc";
+  return (exe.parent_path().parent_path() / "share" / "lfc").string();
+}
+
+std::string resolve_named_file(const std::string& name, const std::string& sub, const std::string& referring_file,
+                               const std::string& key) {
+  namespace fs = std::filesystem;
+  const fs::path beside = referring_file.empty() ? fs::path() : fs::path(referring_file).parent_path();
+  const std::string where = referring_file.empty() ? key : referring_file + ": " + key;
   if (name.find('/') != std::string::npos || name.ends_with(".yaml")) {
     fs::path p(name);
-    if (p.is_relative() && !fs::exists(p)) p = fs::path(referring_file).parent_path() / name;
+    if (p.is_relative() && !fs::exists(p)) p = beside / name;
     if (fs::exists(p)) return p.string();
-    throw ConfigError(referring_file + ": " + key + ": file '" + name + "' not found");
+    throw ConfigError(where + ": file '" + name + "' not found");
   }
-  const fs::path p = fs::path(folder) / (name + ".yaml");
-  if (fs::exists(p)) return p.string();
-  throw ConfigError(referring_file + ": " + key + ": '" + name + "' is neither a file nor a name in " + folder);
+  std::vector<fs::path> tried;
+  const auto add = [&tried](const fs::path& p) {
+    if (std::find(tried.begin(), tried.end(), p) == tried.end()) tried.push_back(p);
+  };
+  if (!referring_file.empty()) {
+    add(beside / sub / (name + ".yaml"));
+    add(beside.parent_path() / sub / (name + ".yaml"));
+  }
+  add(fs::path(data_dir()) / sub / (name + ".yaml"));
+  std::string list;
+  for (const fs::path& p : tried) {
+    if (fs::exists(p)) return p.string();
+    list += (list.empty() ? "" : ", ") + p.string();
+  }
+  throw ConfigError(where + ": '" + name + "' is neither a file nor a name in " + sub + " (tried " + list + ")");
 }
 
 }  // namespace lfc::config

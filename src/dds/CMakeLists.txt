@@ -43,7 +43,6 @@ target_include_directories(lfc_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(lfc_dds PUBLIC lfc::msgs lfc::mocap lfc::common Eigen3::Eigen Threads::Threads)
 lfc_target_warnings(lfc_dds)
 # Where config/qos/ lives, for the default profile path.
-target_compile_definitions(lfc_dds PRIVATE LFC_QOS_DEFAULT_FILE="${PROJECT_SOURCE_DIR}/config/qos/lfc_qos.xml")
 
 # The message list, for src/topic (the IDL text that lfc-topic embeds in recordings).
 set(LFC_MSG_IDL ${LFC_MSG_IDL} PARENT_SCOPE)

@@ -22,7 +22,7 @@ TopicNames TopicNames::with_prefix(const std::string& prefix) {
   return t;
 }
 
-std::string default_qos_file() { return LFC_QOS_DEFAULT_FILE; }
+std::string default_qos_file() { return config::data_dir() + "/qos/lfc_qos.xml"; }
 
 DdsConfig DdsConfig::defaults() {
   DdsConfig c;
@@ -37,8 +37,8 @@ DdsConfig DdsConfig::from_section(const Section& dds) {
     std::filesystem::path p = dds.text("qos_file");
     if (p.is_relative()) {
       const std::filesystem::path beside = std::filesystem::path(dds.file()).parent_path() / p;
-      const std::filesystem::path in_tree = std::filesystem::path(LFC_SOURCE_DIR) / p;
-      p = std::filesystem::exists(beside) ? beside : in_tree;
+      const std::filesystem::path installed = std::filesystem::path(config::data_dir()) / p;
+      p = std::filesystem::exists(beside) ? beside : installed;
     }
     if (!std::filesystem::exists(p)) throw dds.error("qos_file", "no such file: " + p.string());
     c.qos_file = p.string();

@@ -28,18 +28,19 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   c.output_mode = root.choice("output_mode", {"attitude", "motors"}) == "motors" ? OutputMode::kMotors
                                                                                  : OutputMode::kAttitude;
   const std::string mission_path =
-      config::resolve_named_file(root.text("mission"), std::string(LFC_SOURCE_DIR) + "/config/sim-scenarios",
-                                 root.file(), "mission");
+      config::resolve_named_file(root.text("mission"), "sim-scenarios", root.file(), "mission");
   const scenario::Scenario sc = scenario::Scenario::load(mission_path);
   c.mission_name = sc.name;
+  c.mission_file = mission_path;
   c.mission = sc.reference;
   // mission_duration_s shortens (or lengthens) the scenario's run without another file.
   c.mission_duration_s = root.number("mission_duration_s", sc.duration_s, Range{1, 3600});
-  c.vehicle = root.has("vehicle") ? model::VehicleParams::load(config::resolve_named_file(
-                                        root.text("vehicle"), std::string(LFC_SOURCE_DIR) + "/config/vehicles",
-                                        root.file(), "vehicle"))
-                                  : sc.vehicle;
+  c.vehicle_file =
+      root.has("vehicle") ? config::resolve_named_file(root.text("vehicle"), "vehicles", root.file(), "vehicle")
+                          : sc.vehicle_file;
+  c.vehicle = root.has("vehicle") ? model::VehicleParams::load(c.vehicle_file) : sc.vehicle;
   c.gains = root.has("gains") ? scenario::GainSet::load(root.text("gains"), root.file(), "gains") : sc.gains;
+  c.gains_file = c.gains.file;
 
   const Section threads = root.section("threads");
   c.mocap_thread = thread_config(threads, "mocap_input", rt::RunMode::kEvent, true);

@@ -55,7 +55,21 @@ namespace lfc::lfcd {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lfcd [--config config/lfcd.yaml] [--can-backend socketcan|memory] [--stage-stamps FILE]";
+    "usage: lfcd [--config config/lfcd.yaml] [--can-backend socketcan|memory] [--stage-stamps FILE]\n"
+    "       lfcd --check-config FILE   (validate FILE and everything it names, say what was found where, exit)\n"
+    "       lfcd --version";
+
+// --check-config: what lfcd would load, and from which file (exit 0; a bad file exits 2 before).
+void print_resolved(const std::string& path, const DaemonConfig& c) {
+  std::printf("%s: valid\n", path.c_str());
+  std::printf("  mission %s (%.0f s): %s\n", c.mission_name.c_str(), c.mission_duration_s, c.mission_file.c_str());
+  std::printf("  vehicle %s: %s\n", c.vehicle.name.c_str(), c.vehicle_file.c_str());
+  std::printf("  gains: %s\n", c.gains_file.c_str());
+  std::printf("  dds.qos_file: %s (domain %d, mocap on %s)\n", c.dds.qos_file.c_str(), c.dds.domain_id,
+              c.dds.topics.mocap_pose.c_str());
+  std::printf("  output %s on %s\n", to_string(c.output_mode),
+              c.can.backend == CanBackend::kMemory ? "the in-memory CAN bus" : c.can.interface.c_str());
+}
 
 // Stack of the threads lfcd does not size itself (Fast DDS's, spdlog's): all memory is locked, so
 // glibc's 8 MiB default would be resident for each of them.
@@ -68,12 +82,15 @@ int run(int argc, char** argv) {
   std::string config_path = "config/lfcd.yaml";
   std::string backend_text;
   std::string stage_stamps_text;
+  std::string check_path;
   CLI::App app("lfc's companion-computer flight daemon", "lfcd");
   cli::configure(app);
   app.add_option("--config", config_path);
+  CLI::Option* check_opt = app.add_option("--check-config", check_path);
   CLI::Option* backend_opt = app.add_option("--can-backend", backend_text);
   CLI::Option* stamps_opt = app.add_option("--stage-stamps", stage_stamps_text);
   const cli::Parsed parsed = cli::parse(app, argc, argv);
+  if (parsed.version) return 0;
   if (parsed.help) {
     std::printf("%s\n", kUsage);
     return 0;
@@ -96,6 +113,15 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "lfcd: --can-backend: %s\n", e.what());
       return 2;
     }
+  }
+  if (check_opt->count() > 0) {
+    try {
+      print_resolved(check_path, DaemonConfig::load(check_path));
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "lfcd: bad config: %s\n", e.what());
+      return 2;
+    }
+    return 0;
   }
   std::optional<std::string> stage_stamps_override;
   if (stamps_opt->count() > 0) stage_stamps_override = stage_stamps_text;

@@ -45,8 +45,7 @@ VehicleParams VehicleParams::from_section(const config::Section& s) {
 }
 
 VehicleParams VehicleParams::load(const std::string& name_or_path) {
-  const std::string path = config::resolve_named_file(name_or_path, std::string(LFC_SOURCE_DIR) + "/config/vehicles",
-                                                      "vehicle", "vehicle");
+  const std::string path = config::resolve_named_file(name_or_path, "vehicles", "", "vehicle");
   return from_section(config::Section::load_file(path));
 }
 

@@ -51,7 +51,7 @@ bool on_path(const std::string& exe) {
 }
 
 int run_plots(const std::string& dir) {
-  const std::string script = std::string(LFC_SOURCE_DIR) + "/scripts/plot-scenario";
+  const std::string script = lfc::config::data_dir() + "/plot-scenario";
   if (::access(script.c_str(), X_OK) != 0 || !on_path("gnuplot")) return -1;
   std::vector<std::string> args{script, dir};
   std::vector<char*> argv;
@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir);
   app.add_flag("--no-plots", no_plots);
   const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.version) return 0;
   if (parsed.help) {
     std::cout << kUsage;
     return 0;

@@ -5,10 +5,6 @@
 #include <numbers>
 
 namespace lfc::scenario {
-namespace {
-std::string folder(const char* sub) { return std::string(LFC_SOURCE_DIR) + "/config/" + sub; }
-}  // namespace
-
 GainSet GainSet::from_section(const config::Section& s) {
   GainSet g;
   g.position = control::PositionConfig::from_section(s.section("position"));
@@ -19,8 +15,10 @@ GainSet GainSet::from_section(const config::Section& s) {
 }
 
 GainSet GainSet::load(const std::string& name_or_path, const std::string& referring_file, const std::string& key) {
-  const std::string path = config::resolve_named_file(name_or_path, folder("gains"), referring_file, key);
-  return from_section(config::Section::load_file(path));
+  const std::string path = config::resolve_named_file(name_or_path, "gains", referring_file, key);
+  GainSet g = from_section(config::Section::load_file(path));
+  g.file = path;
+  return g;
 }
 
 Sensing Sensing::from_section(const config::Section& s) {
@@ -87,8 +85,8 @@ Scenario Scenario::from_section(const config::Section& s) {
   }
   sc.duration_s = s.number("duration_s", {0.1, 3600.0});
   const std::string vehicle = s.text("vehicle");
-  sc.vehicle = model::VehicleParams::from_section(
-      config::Section::load_file(config::resolve_named_file(vehicle, folder("vehicles"), s.file(), "vehicle")));
+  sc.vehicle_file = config::resolve_named_file(vehicle, "vehicles", s.file(), "vehicle");
+  sc.vehicle = model::VehicleParams::from_section(config::Section::load_file(sc.vehicle_file));
   sc.gains = GainSet::load(s.text("gains", "default"), s.file(), "gains");
   const config::Section ref = s.section("reference");
   sc.reference = guidance::Trajectory::from_section(ref);

@@ -106,8 +106,7 @@ SimConfig SimConfig::from_section(const Section& root) {
   SimConfig c;
   c.file = root.file();
   const std::string scenario_path =
-      config::resolve_named_file(root.text("scenario"), std::string(LFC_SOURCE_DIR) + "/config/sim-scenarios",
-                                 root.file(), "scenario");
+      config::resolve_named_file(root.text("scenario"), "sim-scenarios", root.file(), "scenario");
   c.scenario = scenario::Scenario::load(scenario_path);
   c.ground_z_m = root.number("ground_z_m", 0.0, Range{-10, 10});
   c.physics_rate_hz = root.number("physics_rate_hz", c.physics_rate_hz, Range{100, 2000});

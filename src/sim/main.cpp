@@ -157,6 +157,7 @@ int run(int argc, char** argv) {
   app.add_option("--out", out_dir);
   CLI::Option* obstacles_opt = app.add_option("--obstacles", obstacles_text);
   const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.version) return 0;
   if (parsed.help) {
     std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR] [--obstacles array|bodies|both]\n"
                 "  --obstacles  what carries the scenario's obstacles (overrides dds.obstacles.source): the\n"

@@ -76,6 +76,7 @@ int run(int argc, char** argv) {
   sub("export", {"--csv"});
   sub("types", {});
   const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+  if (parsed.version) return 0;
   if (parsed.help) {
     std::fputs(kUsageText, stdout);
     return kOk;

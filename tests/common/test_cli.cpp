@@ -1,7 +1,7 @@
 // lfc::cli over CLI11: what the programs' error messages are built from. An option short of
 // its value is named, whatever its place; unknown arguments are kept in order; the last of a
 // repeated option wins; a value that looks like an option or a negative number is a value;
-// -h / --help is help, not an error.
+// -h / --help is help, not an error; --version prints the version, not an error.
 #include "lfc/common/cli.hpp"
 
 #include <gtest/gtest.h>
@@ -60,6 +60,20 @@ TEST(Cli, HelpIsNotAnError) {
   EXPECT_FALSE(p.error.has_value());
   Line m;
   EXPECT_TRUE(parse(m.app, {"--help"}).help);
+}
+
+TEST(Cli, VersionPrintsTheProgramAndLfcsVersionAndIsNotAnError) {
+  Line l;
+  ::testing::internal::CaptureStdout();
+  const Parsed p = parse(l.app, {"--version"});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_TRUE(p.version);
+  EXPECT_FALSE(p.help);
+  EXPECT_FALSE(p.error.has_value());
+  EXPECT_EQ(out, std::string("prog ") + version() + "\n");
+  EXPECT_STRNE(version(), "");
+  Line m;
+  EXPECT_FALSE(parse(m.app, {"--config", "a"}).version);
 }
 
 }  // namespace

@@ -2,6 +2,15 @@
 
 #include "lfc/common/config.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <string>
+
 using lfc::config::ConfigError;
 using lfc::config::Range;
 using lfc::config::Section;
@@ -84,3 +93,94 @@ TEST(Config, ListOfSectionsIsIndexedInErrors) {
 }
 
 }  // namespace
+
+// ---- named files and the data folder
+
+namespace named {
+
+namespace fs = std::filesystem;
+
+struct Tree {
+  fs::path root = fs::temp_directory_path() / ("lfc_named_" + std::to_string(::getpid()));
+  Tree() { fs::remove_all(root); }
+  ~Tree() { fs::remove_all(root); }
+  fs::path touch(const fs::path& rel) const {
+    const fs::path p = root / rel;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << "x: 1\n";
+    return p;
+  }
+};
+
+// Sets LFC_DATA_DIR for one test and restores what was there.
+struct DataDir {
+  std::optional<std::string> before;
+  explicit DataDir(const fs::path& p) {
+    if (const char* v = std::getenv("LFC_DATA_DIR")) before = v;
+    ::setenv("LFC_DATA_DIR", p.c_str(), 1);
+  }
+  ~DataDir() {
+    if (before) {
+      ::setenv("LFC_DATA_DIR", before->c_str(), 1);
+    } else {
+      ::unsetenv("LFC_DATA_DIR");
+    }
+  }
+};
+
+TEST(NamedFile, ANameIsLookedUpBesideTheFileThenInItsParentThenInTheDataFolder) {
+  Tree t;
+  const DataDir data(t.root / "share");
+  const fs::path referring = t.touch("etc/lfc/lfcd.yaml");
+  const fs::path installed = t.touch("share/vehicles/quad.yaml");
+  using lfc::config::resolve_named_file;
+  EXPECT_EQ(resolve_named_file("quad", "vehicles", referring.string(), "vehicle"), installed.string());
+  const fs::path parent = t.touch("etc/vehicles/quad.yaml");
+  EXPECT_EQ(resolve_named_file("quad", "vehicles", referring.string(), "vehicle"), parent.string());
+  const fs::path beside = t.touch("etc/lfc/vehicles/quad.yaml");
+  EXPECT_EQ(resolve_named_file("quad", "vehicles", referring.string(), "vehicle"), beside.string());
+  // No referring file (a program's own default): the data folder only.
+  EXPECT_EQ(resolve_named_file("quad", "vehicles", "", "vehicle"), installed.string());
+}
+
+TEST(NamedFile, APathIsTakenAsGivenOrRelativeToTheReferringFile) {
+  Tree t;
+  const fs::path referring = t.touch("cfg/lfcd.yaml");
+  const fs::path mine = t.touch("cfg/mine/v.yaml");
+  EXPECT_EQ(lfc::config::resolve_named_file("mine/v.yaml", "vehicles", referring.string(), "vehicle"), mine.string());
+  EXPECT_EQ(lfc::config::resolve_named_file(mine.string(), "vehicles", referring.string(), "vehicle"), mine.string());
+  const std::string e = error_of(
+      [&] { (void)lfc::config::resolve_named_file("nope/v.yaml", "vehicles", referring.string(), "vehicle"); });
+  EXPECT_NE(e.find(referring.string() + ": vehicle: file 'nope/v.yaml' not found"), std::string::npos) << e;
+}
+
+TEST(NamedFile, AnUnknownNameNamesTheKeyAndEveryPlaceTried) {
+  Tree t;
+  const DataDir data(t.root / "share");
+  const fs::path referring = t.touch("etc/lfc/lfcd.yaml");
+  const std::string e =
+      error_of([&] { (void)lfc::config::resolve_named_file("ghost", "gains", referring.string(), "gains"); });
+  EXPECT_NE(e.find(referring.string() + ": gains: 'ghost' is neither a file nor a name in gains"), std::string::npos) << e;
+  for (const fs::path& p : {t.root / "etc/lfc/gains/ghost.yaml", t.root / "etc/gains/ghost.yaml",
+                            t.root / "share/gains/ghost.yaml"}) {
+    EXPECT_NE(e.find(p.string()), std::string::npos) << e;
+  }
+}
+
+TEST(DataDir, IsShareLfcBesideTheProgramsBinUnlessLfcDataDirIsSet) {
+  namespace fs = std::filesystem;
+  {
+    const DataDir data("/somewhere/else");
+    EXPECT_EQ(lfc::config::data_dir(), "/somewhere/else");
+  }
+  std::optional<std::string> before;
+  if (const char* v = std::getenv("LFC_DATA_DIR")) before = v;
+  ::unsetenv("LFC_DATA_DIR");
+  const fs::path exe = fs::read_symlink("/proc/self/exe");
+  EXPECT_EQ(lfc::config::data_dir(), (exe.parent_path().parent_path() / "share" / "lfc").string());
+  // This test runs from build/<preset>/bin: the build tree's share/lfc holds the data.
+  EXPECT_TRUE(fs::exists(fs::path(lfc::config::data_dir()) / "gains" / "default.yaml"));
+  if (before) ::setenv("LFC_DATA_DIR", before->c_str(), 1);
+}
+
+}  // namespace named

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # check_systemd.sh SYSTEMD_DIR [LFCD_BINARY]
-# 1. `systemd-analyze verify` on lfcd.service, with ExecStart's /usr/local/bin/lfcd replaced by
+# 1. `systemd-analyze verify` on lfcd.service, with ExecStart's /usr/bin/lfcd replaced by
 #    LFCD_BINARY (the build's lfcd; /bin/true when not given) because verify checks that the
 #    executable exists. Passes only with exit status 0 AND no diagnostic about the unit.
 # 2. Every [Section] Key= of the systemd-networkd files is one systemd-networkd knows (its
@@ -12,8 +12,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-sed "s#/usr/local/bin/lfcd#$exe#" "$dir/lfcd.service" > "$work/lfcd.service"
-grep -q "^ExecStart=$exe " "$work/lfcd.service" || fail "lfcd.service has no ExecStart=/usr/local/bin/lfcd line"
+sed "s#/usr/bin/lfcd#$exe#" "$dir/lfcd.service" > "$work/lfcd.service"
+grep -q "^ExecStart=$exe " "$work/lfcd.service" || fail "lfcd.service has no ExecStart=/usr/bin/lfcd line"
+grep -q "^ExecStartPre=$exe --check-config /etc/lfc/lfcd.yaml" "$work/lfcd.service" ||
+  fail "lfcd.service does not check its configuration (ExecStartPre=/usr/bin/lfcd --check-config)"
 out=$(cd "$work" && SYSTEMD_LOG_LEVEL=notice systemd-analyze verify --man=no ./lfcd.service 2>&1) || {
   echo "$out" >&2; fail "systemd-analyze verify lfcd.service failed"; }
 if echo "$out" | grep -q "lfcd.service"; then echo "$out" >&2; fail "systemd-analyze verify reported problems"; fi

@@ -284,8 +284,10 @@ TEST(ScenarioErrors, OutOfRangeDuration) {
 }
 
 TEST(ScenarioErrors, UnknownVehicle) {
-  EXPECT_EQ(load_error("name: t\nduration_s: 5\nvehicle: concorde\nreference: {type: hover, position_m: [0, 0, 1]}\n"),
-            "bad.yaml: vehicle: 'concorde' is neither a file nor a name in " + kRoot + "/config/vehicles");
+  const std::string e =
+      load_error("name: t\nduration_s: 5\nvehicle: concorde\nreference: {type: hover, position_m: [0, 0, 1]}\n");
+  EXPECT_EQ(e.rfind("bad.yaml: vehicle: 'concorde' is neither a file nor a name in vehicles (tried ", 0), 0u) << e;
+  EXPECT_NE(e.find(lfc::config::data_dir() + "/vehicles/concorde.yaml"), std::string::npos) << e;
 }
 
 TEST(ScenarioErrors, ObstacleKeyTypo) {

@@ -29,12 +29,17 @@ struct ArgError {
 
 struct Parsed {
   bool help = false;              ///< -h / --help was given: print the usage, exit 0
+  bool version = false;           ///< --version was given and printed ("NAME VERSION"): exit 0
   std::optional<ArgError> error;  ///< the command line is wrong
 };
 
-/// Call before adding options: last value wins, unknown arguments are kept (see unknown()).
+/// Call before adding options: last value wins, unknown arguments are kept (see unknown()),
+/// --version prints "NAME VERSION" (lfc's version) and parse() says so.
 /// Subcommands added afterwards inherit both.
 void configure(CLI::App& app);
+
+/// lfc's version (the project's, from CMake).
+const char* version() noexcept;
 
 /// Parses argv[1..argc). Never throws a CLI11 error.
 Parsed parse(CLI::App& app, int argc, const char* const* argv);

@@ -166,9 +166,18 @@ void check_numbers(const T& c, const std::array<NumberKey<T>, N>& table) {
   }
 }
 
-/// Resolves a name like "ardrone2" against a folder ("config/vehicles") or returns `name` when
-/// it is a path to an existing file. Throws ConfigError naming both places tried.
-std::string resolve_named_file(const std::string& name, const std::string& folder,
-                               const std::string& referring_file, const std::string& key);
+/// The folder of lfc's installed data (gains, vehicles, scenarios, sim-scenarios, qos, the plot
+/// script): $LFC_DATA_DIR when set, else `share/lfc` beside the running program's `bin/`
+/// (/usr/bin/lfcd -> /usr/share/lfc; build/<preset>/bin/lfcd -> build/<preset>/share/lfc, which
+/// the build fills with links to the checkout's config/). Never a path compiled in.
+std::string data_dir();
+
+/// Resolves `name`, the value of `key` in `referring_file`:
+///   a path (contains '/' or ends in .yaml): as given, else relative to the referring file;
+///   a name like "ardrone2": NAME.yaml in `sub` ("vehicles") beside the referring file, in `sub`
+///   of the referring file's parent folder, then in data_dir()/sub.
+/// Throws ConfigError naming the referring file, the key and every place tried.
+std::string resolve_named_file(const std::string& name, const std::string& sub, const std::string& referring_file,
+                               const std::string& key);
 
 }  // namespace lfc::config

@@ -41,6 +41,9 @@ struct DaemonConfig {
   guidance::Trajectory mission = guidance::Trajectory::hover(Eigen::Vector3d::Zero());
   double mission_duration_s = 0.0;
   std::string mission_name;
+  std::string mission_file;  ///< where each named file was found (lfcd --check-config says)
+  std::string vehicle_file;
+  std::string gains_file;
   rt::ThreadConfig mocap_thread;
   rt::ThreadConfig reference_thread;
   rt::ThreadConfig position_thread;

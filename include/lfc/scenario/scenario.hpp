@@ -49,11 +49,12 @@ struct GainSet {
   control::PositionConfig position;
   control::AttitudeConfig attitude;
   guidance::LfcConfig lfc;
+  std::string file;  ///< where load() found it
 
   static GainSet from_section(const config::Section& s);
-  /// A name in config/gains ("default") or a path; `referring_file` and `key` name the place
-  /// that asked for it in errors.
-  static GainSet load(const std::string& name_or_path, const std::string& referring_file = "gains",
+  /// A name in gains/ ("default", config::resolve_named_file: beside `referring_file`, then in
+  /// the data folder) or a path; `referring_file` and `key` name the place that asked in errors.
+  static GainSet load(const std::string& name_or_path, const std::string& referring_file = "",
                       const std::string& key = "gains");
 };
 
@@ -74,6 +75,7 @@ struct Scenario {
   std::string file;
   double duration_s = 0.0;
   model::VehicleParams vehicle;
+  std::string vehicle_file;  ///< where the vehicle was found
   GainSet gains;
   guidance::Trajectory reference = guidance::Trajectory::hover(Eigen::Vector3d::Zero());
   Eigen::Vector3d initial_pos_W_m = Eigen::Vector3d::Zero();

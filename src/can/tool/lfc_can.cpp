@@ -511,6 +511,10 @@ int cmd_dump(const Line& cl) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "--version") {
+    std::printf("lfc-can %s\n", lfc::cli::version());
+    return 0;
+  }
   if (args.empty() || args[0] == "-h" || args[0] == "--help") {
     std::fputs(kUsage, args.empty() ? stderr : stdout);
     return args.empty() ? kExitUsage : 0;
@@ -540,6 +544,7 @@ int main(int argc, char** argv) {
     }
     if (which == subs.size()) throw UsageError("unknown command '" + cmd + "'");
     const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
+    if (parsed.version) return 0;
     if (parsed.help) {
       std::fputs(kUsage, stdout);
       return 0;

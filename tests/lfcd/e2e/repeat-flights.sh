@@ -4,7 +4,9 @@
 # flight and a pass count per kind. Run it where vcan0 exists, e.g.
 #   scripts/vcan-run --timeout 7200 -- tests/lfcd/e2e/repeat-flights.sh build/default/bin /tmp/rep 10
 # Each run keeps its folder (OUT_DIR/KIND-N); a failed run's check output is in OUT_DIR/KIND-N.txt.
-# Exit 0 only when every run of every kind passed.
+# Exit 0 only when every run of every kind passed. To keep building meanwhile, fly a copy of the
+# build's bin/ and share/ together (the programs find their data in BIN_DIR/../share/lfc):
+#   mkdir /tmp/snap && cp -a build/default/bin build/default/share /tmp/snap/
 set -uo pipefail
 bin=$1 out=$2 runs=$3
 shift 3

@@ -12,7 +12,12 @@ void ReferenceGenerator::cycle(rt::CycleContext& ctx) noexcept {
   if (buf_.mocap.read(mocap_) > 0) in.mocap = &mocap_;
   (void)buf_.bus.read(in.bus);
   if (buf_.supervisor.read(supervisor_) > 0) in.supervisor = &supervisor_;
-  if (buf_.obstacles.read(obstacles_) > 0) in.obstacles = &obstacles_;
+  // The obstacle set (up to 32 obstacles, 3 KiB) is copied only when a new one was written.
+  if (buf_.obstacles.version() != obstacles_version_) {
+    const std::uint64_t v = buf_.obstacles.read(obstacles_);
+    if (v > 0) obstacles_version_ = v;
+  }
+  if (obstacles_version_ > 0) in.obstacles = &obstacles_;
   std::size_t n = 0;
   while (n < commands_.size()) {
     const dds::CommandRequest* req = buf_.commands.front();

@@ -52,6 +52,7 @@ class ReferenceGenerator {
   MocapState mocap_{};
   SupervisorState supervisor_{};
   ObstacleSet obstacles_{};
+  std::uint64_t obstacles_version_ = 0;  ///< of the set in obstacles_ (0: none read yet)
   std::array<dds::CommandRequest, kCommandQueueDepth> commands_{};
 };
 
