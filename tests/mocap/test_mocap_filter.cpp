@@ -2,6 +2,7 @@
 // jumps (with counters), re-acquisition, NED conversion, the rate monitor's band, the Kalman
 // velocity estimate and latency compensation against a known constant-velocity motion.
 #include "lfc/mocap/filter.hpp"
+#include "raw_pose.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,19 +12,10 @@
 namespace lfc::mocap {
 namespace {
 
-constexpr std::int64_t kMs = 1'000'000;
-constexpr std::int64_t kT0 = 5'000'000'000LL;         // monotonic
-constexpr std::int64_t kRealOffset = 1'700'000'000'000'000'000LL;  // realtime - monotonic
-
-/// A pose captured at capture_mono (its header in realtime) and received `latency` later.
-RawPose raw_at(const Eigen::Vector3d& p, std::int64_t capture_mono, std::int64_t latency_ns) {
-  RawPose r;
-  r.pos_m = p;
-  r.capture_realtime_ns = capture_mono + kRealOffset;
-  r.receive_mono_ns = capture_mono + latency_ns;
-  r.receive_realtime_ns = r.receive_mono_ns + kRealOffset;
-  return r;
-}
+using test::kMs;
+using test::kRealOffset;
+using test::kT0;
+using test::raw_at;
 
 class MocapChain : public ::testing::Test {
  protected:

@@ -4,6 +4,7 @@
 // the array's obstacle of its id, the 32-obstacle bound, zone gain and extent carried through).
 // Time is a number passed in: the poses are made here with their stamps (no clock, no fake).
 #include "lfc/mocap/obstacle_bodies.hpp"
+#include "raw_pose.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,21 +15,13 @@
 namespace lfc::mocap {
 namespace {
 
-constexpr std::int64_t kMs = 1'000'000;
-constexpr std::int64_t kT0 = 5'000'000'000LL;                      // monotonic
-constexpr std::int64_t kRealOffset = 1'700'000'000'000'000'000LL;  // realtime - monotonic
+using test::kMs;
+using test::kT0;
 constexpr std::int64_t kLatency = 5 * kMs;
 constexpr std::int64_t kTimeout = 500 * kMs;
 
 /// A pose captured at capture_mono and received kLatency later.
-RawPose pose_at(const Eigen::Vector3d& p, std::int64_t capture_mono) {
-  RawPose r;
-  r.pos_m = p;
-  r.capture_realtime_ns = capture_mono + kRealOffset;
-  r.receive_mono_ns = capture_mono + kLatency;
-  r.receive_realtime_ns = r.receive_mono_ns + kRealOffset;
-  return r;
-}
+RawPose pose_at(const Eigen::Vector3d& p, std::int64_t capture_mono) { return test::raw_at(p, capture_mono, kLatency); }
 
 Obstacle pole(std::uint32_t id) {
   Obstacle o;
