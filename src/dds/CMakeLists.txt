@@ -31,18 +31,16 @@ add_library(lfc::msgs ALIAS lfc_msgs)
 add_library(lfc_dds
   conversions.cpp
   config.cpp
-  command_validator.cpp
   entities.cpp
   mocap_reader.cpp
   command_subscriber.cpp
   telemetry_publisher.cpp
   obstacle_input.cpp
   security.cpp
-  replay_guard.cpp
 )
 add_library(lfc::dds ALIAS lfc_dds)
 target_include_directories(lfc_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(lfc_dds PUBLIC lfc::msgs lfc::mocap lfc::common Eigen3::Eigen Threads::Threads
+target_link_libraries(lfc_dds PUBLIC lfc::msgs lfc::mocap lfc::command lfc::common Eigen3::Eigen Threads::Threads
   PRIVATE OpenSSL::Crypto)  # enclave checks (security.cpp)
 lfc_target_warnings(lfc_dds)
 # Where config/qos/ lives, for the default profile path.

@@ -5,7 +5,7 @@
 
 namespace lfc::dds {
 
-CommandSubscriber::CommandSubscriber(Participant& p, const TopicNames& topics, const CommandLimits& limits)
+CommandSubscriber::CommandSubscriber(Participant& p, const TopicNames& topics, const command::CommandLimits& limits)
     : validator_(limits),
       replay_guard_(limits.replay),
       reader_(p, topics.command, QosClass::Command),
@@ -22,10 +22,10 @@ CommandSubscriber::Seen* CommandSubscriber::find_seen(const fdds::InstanceHandle
   return nullptr;
 }
 
-bool CommandSubscriber::poll(CommandRequest& out) {
+bool CommandSubscriber::poll(command::CommandRequest& out) {
   while (reader_.take(sample_, info_)) {
     ++received_;
-    CommandRequest c = command_from_msg(sample_, lfc::mono_now_ns());
+    command::CommandRequest c = command_from_msg(sample_, lfc::mono_now_ns());
     if (Seen* s = find_seen(info_.publication_handle, c.request_id)) {
       ++duplicates_;
       if (s->acked) {
@@ -52,7 +52,7 @@ bool CommandSubscriber::poll(CommandRequest& out) {
   return false;
 }
 
-void CommandSubscriber::reject(const CommandRequest& c, const FixedText<129>& reason) {
+void CommandSubscriber::reject(const command::CommandRequest& c, const FixedText<129>& reason) {
   ++rejected_;
   last_rejection_.request_id = c.request_id;
   last_rejection_.client_id = c.client_id;
@@ -61,8 +61,8 @@ void CommandSubscriber::reject(const CommandRequest& c, const FixedText<129>& re
   ack(c, false, reason.view());
 }
 
-bool CommandSubscriber::ack(const CommandRequest& c, bool accepted, std::string_view reason) {
-  CommandAckOut a;
+bool CommandSubscriber::ack(const command::CommandRequest& c, bool accepted, std::string_view reason) {
+  command::CommandAck a;
   a.request_id = c.request_id;
   a.client_id = c.client_id;
   a.raw_kind = c.raw_kind;

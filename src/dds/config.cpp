@@ -71,7 +71,7 @@ DdsConfig DdsConfig::from_section(const Section& dds) {
   }
   if (dds.has("commands")) {
     const Section cmd = dds.section("commands");
-    c.command_limits = command_limits_from_section(cmd);
+    c.command_limits = command::command_limits_from_section(cmd);
     cmd.finish();
   }
   if (dds.has("security")) {

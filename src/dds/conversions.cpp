@@ -151,35 +151,35 @@ void to_msg(const ObstacleSet& in, const std::string& frame_id, lfc_msgs::msg::O
   }
 }
 
-CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept {
-  CommandRequest c;
+command::CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept {
+  command::CommandRequest c;
   c.request_id = m.request_id();
   c.client_id = m.client_id();
   c.stamp_ns = from_time_msg(m.stamp());
   c.raw_kind = m.kind();
-  c.kind = (m.kind() >= 1 && m.kind() <= 7) ? static_cast<CommandKind>(m.kind()) : CommandKind::Unknown;
+  c.kind = (m.kind() >= 1 && m.kind() <= 7) ? static_cast<command::CommandKind>(m.kind()) : command::CommandKind::Unknown;
   c.altitude_m = m.altitude_m();
   c.trajectory.assign(std::string_view(m.trajectory().c_str()));
-  c.target_W_m = eig(m.target_m());
+  c.target_W_m = arr(eig(m.target_m()));
   c.speed_mps = m.speed_mps();
   c.duration_s = m.duration_s();
   c.receive_stamp_ns = receive_mono_ns;
   return c;
 }
 
-void to_msg(const CommandRequest& in, lfc_msgs::msg::Command& m) {
+void to_msg(const command::CommandRequest& in, lfc_msgs::msg::Command& m) {
   m.stamp(to_time_msg(in.stamp_ns != 0 ? in.stamp_ns : lfc::realtime_now_ns()));
   m.request_id(in.request_id);
   m.client_id(in.client_id);
   m.kind(in.raw_kind != 0 ? in.raw_kind : static_cast<std::uint8_t>(in.kind));
   m.altitude_m(in.altitude_m);
   m.trajectory(std::string(in.trajectory.view()));
-  m.target_m(point(in.target_W_m));
+  m.target_m(point(lfc::eig(in.target_W_m)));
   m.speed_mps(in.speed_mps);
   m.duration_s(in.duration_s);
 }
 
-void to_msg(const CommandAckOut& in, lfc_msgs::msg::CommandAck& m) {
+void to_msg(const command::CommandAck& in, lfc_msgs::msg::CommandAck& m) {
   m.stamp(to_time_msg(lfc::realtime_now_ns()));
   m.request_id(in.request_id);
   m.client_id(in.client_id);
@@ -188,8 +188,8 @@ void to_msg(const CommandAckOut& in, lfc_msgs::msg::CommandAck& m) {
   m.reason(std::string(in.reason.view()));
 }
 
-CommandAckOut ack_from_msg(const lfc_msgs::msg::CommandAck& m) {
-  CommandAckOut a;
+command::CommandAck ack_from_msg(const lfc_msgs::msg::CommandAck& m) {
+  command::CommandAck a;
   a.request_id = m.request_id();
   a.client_id = m.client_id();
   a.raw_kind = m.kind();
@@ -304,27 +304,6 @@ void to_msg(const HealthOut& in, lfc_msgs::msg::Health& m) {
 }
 
 // --- enum names (types.hpp) -------------------------------------------------------------------
-
-std::string_view to_string(CommandKind k) noexcept {
-  switch (k) {
-    case CommandKind::Arm: return "arm";
-    case CommandKind::Disarm: return "disarm";
-    case CommandKind::Takeoff: return "takeoff";
-    case CommandKind::Land: return "land";
-    case CommandKind::StartTrajectory: return "start_trajectory";
-    case CommandKind::StopTrajectory: return "stop_trajectory";
-    case CommandKind::Kill: return "kill";
-    case CommandKind::Unknown: break;
-  }
-  return "unknown";
-}
-
-CommandKind command_kind_from_string(std::string_view s) noexcept {
-  for (std::uint8_t k = 1; k <= 7; ++k) {
-    if (to_string(static_cast<CommandKind>(k)) == s) return static_cast<CommandKind>(k);
-  }
-  return CommandKind::Unknown;
-}
 
 std::string_view to_string(FlightModeKind m) noexcept {
   switch (m) {

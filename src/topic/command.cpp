@@ -31,10 +31,10 @@ std::uint32_t next_request_id() {
 
 /// The request `kind_text` plus the command options in `a` (--altitude, --trajectory, --target,
 /// --speed, --duration, --request-id, --client-id) describe. Throws UsageError on a bad value.
-CommandRequest parse_command_request(Args& a, const std::string& kind_text) {
-  CommandRequest r;
-  r.kind = command_kind_from_string(kind_text);
-  if (r.kind == CommandKind::Unknown) {
+command::CommandRequest parse_command_request(Args& a, const std::string& kind_text) {
+  command::CommandRequest r;
+  r.kind = command::command_kind_from_string(kind_text);
+  if (r.kind == command::CommandKind::Unknown) {
     // A number sends that raw kind (to test the daemon's rejection of unknown kinds).
     r.raw_kind = static_cast<std::uint8_t>(Args::parse_number("command kind", kind_text, 0, 255));
   } else {
@@ -87,12 +87,12 @@ class CommandChannel {
     acks_matched_ = acks_matched_ || acks_.status().matched > 0;
   }
 
-  /// Sends `r`, then (ack_timeout_s > 0) waits for its CommandAck, re-sending every 300 ms with
+  /// Sends `r`, then (ack_timeout_s > 0) waits for its command::CommandAck, re-sending every 300 ms with
   /// the same request_id (the daemon de-duplicates): a reliable sample written while the reader
   /// was still matching this writer can be lost. Prints "sent ..." and "ack request_id N:
   /// accepted|rejected: REASON" (or a timeout line on stderr). kOk when accepted (or no ack
   /// wanted), kFailed when rejected or no ack came.
-  int send(const CommandRequest& r, double ack_timeout_s) {
+  int send(const command::CommandRequest& r, double ack_timeout_s) {
     lfc_msgs::msg::Command m;
     to_msg(r, m);
     if (!writer_.write(m)) throw ToolError("writing the command on " + topic_ + " failed");
@@ -125,7 +125,7 @@ class CommandChannel {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    std::printf("ack request_id %u: timeout: no CommandAck on %s within %s s\n", r.request_id, ack_topic_.c_str(),
+    std::printf("ack request_id %u: timeout: no command::CommandAck on %s within %s s\n", r.request_id, ack_topic_.c_str(),
                 Args::fmt(ack_timeout_s).c_str());
     std::fflush(stdout);
     return kFailed;
@@ -149,7 +149,7 @@ class CommandChannel {
 };
 
 int pub_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text) {
-  const CommandRequest r = parse_command_request(a, kind_text);
+  const command::CommandRequest r = parse_command_request(a, kind_text);
   const double ack_timeout = a.number("--ack-timeout", 3.0, 0, 3600);
   const double match_timeout = a.number("--timeout", 3.0, 0.1, 3600);
   a.rest();
@@ -230,7 +230,7 @@ int cmd_command(Context& c, Args& a) {
       check_parsed(lfc::cli::parse(line_app, std::move(words)), line_app);
       Args la(line_app, line_app, line_words);
       const std::string kind = la.pop_front("KIND");
-      const CommandRequest r = parse_command_request(la, kind);
+      const command::CommandRequest r = parse_command_request(la, kind);
       const double ack_timeout = la.number("--ack-timeout", default_ack_timeout, 0, 3600);
       la.rest();
       channel.wait_for_daemon(match_timeout, ack_timeout > 0);

@@ -1,8 +1,8 @@
 lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp asan_options.cpp LIBS lfc::msgs)
 
 # Pure cores, no DDS traffic.
-lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp test_dds_config.cpp
-         test_replay_guard.cpp LIBS lfc::dds_tools)
+lfc_test(test_dds_adapter SOURCES test_conversions.cpp test_mcap.cpp test_dds_config.cpp
+         LIBS lfc::dds_tools)
 
 # DDS Security enclaves made by scripts/lfc-keystore (openssl in a shell), checked and refused.
 lfc_test(test_dds_security SOURCES test_security.cpp asan_options.cpp LIBS lfc::dds_tools TIMEOUT 120)

@@ -92,43 +92,43 @@ TEST(Conversions, ObstaclesRoundTripAndBadOnesAreNamed) {
 }
 
 TEST(Conversions, CommandAndAckRoundTrip) {
-  CommandRequest c;
+  command::CommandRequest c;
   c.request_id = 77;
   c.client_id = 0xabcdef0123ULL;
   c.stamp_ns = 1'700'000'000'123'456'789;
-  c.kind = CommandKind::StartTrajectory;
+  c.kind = command::CommandKind::StartTrajectory;
   c.raw_kind = 5;
   c.trajectory.assign("circle");
   c.target_W_m = {1, 2, 1.5};
   c.speed_mps = 0.7;
   lfc_msgs::msg::Command m;
   to_msg(c, m);
-  const CommandRequest back = command_from_msg(m, 99);
+  const command::CommandRequest back = command_from_msg(m, 99);
   EXPECT_EQ(back.request_id, 77u);
   EXPECT_EQ(back.client_id, 0xabcdef0123ULL);
   EXPECT_EQ(back.stamp_ns, 1'700'000'000'123'456'789);
-  EXPECT_EQ(back.kind, CommandKind::StartTrajectory);
+  EXPECT_EQ(back.kind, command::CommandKind::StartTrajectory);
   EXPECT_EQ(back.trajectory.view(), "circle");
   EXPECT_EQ(back.target_W_m, c.target_W_m);
   EXPECT_EQ(back.receive_stamp_ns, 99);
   m.kind(200);
-  EXPECT_EQ(command_from_msg(m, 0).kind, CommandKind::Unknown);
+  EXPECT_EQ(command_from_msg(m, 0).kind, command::CommandKind::Unknown);
   EXPECT_EQ(command_from_msg(m, 0).raw_kind, 200);
 
-  CommandAckOut a;
+  command::CommandAck a;
   a.request_id = 77;
   a.client_id = 0xabcdef0123ULL;
   a.raw_kind = 5;
   a.reason.assign("not armed");
   lfc_msgs::msg::CommandAck am;
   to_msg(a, am);
-  const CommandAckOut ab = ack_from_msg(am);
+  const command::CommandAck ab = ack_from_msg(am);
   EXPECT_EQ(ab.request_id, 77u);
   EXPECT_EQ(ab.client_id, 0xabcdef0123ULL);
   EXPECT_FALSE(ab.accepted);
   EXPECT_EQ(ab.reason.view(), "not armed");
-  EXPECT_EQ(command_kind_from_string("takeoff"), CommandKind::Takeoff);
-  EXPECT_EQ(command_kind_from_string("fly"), CommandKind::Unknown);
+  EXPECT_EQ(command::command_kind_from_string("takeoff"), command::CommandKind::Takeoff);
+  EXPECT_EQ(command::command_kind_from_string("fly"), command::CommandKind::Unknown);
 }
 
 TEST(TypeRegistry, JsonUsesIdlFieldNamesAndNullForNan) {

@@ -179,7 +179,7 @@ struct CommandLink : ::testing::Test {
   const int domain = test_domain();
   const TopicNames topics = TopicNames::with_prefix("rt/lfc_test/cmd");
   Participant daemon{domain, default_qos_file()};
-  CommandSubscriber sub{daemon, topics, CommandLimits{}};
+  CommandSubscriber sub{daemon, topics, command::CommandLimits{}};
   Participant client{domain, default_qos_file()};
   Writer<lfc_msgs::msg::CommandPubSubType> w{client, topics.command, QosClass::Command};
   Reader<lfc_msgs::msg::CommandAckPubSubType> acks{client, topics.command_ack, QosClass::Command};
@@ -203,7 +203,7 @@ struct CommandLink : ::testing::Test {
     c.kind(kind);
     return c;
   }
-  bool poll_within(CommandRequest& req, int timeout_ms) {
+  bool poll_within(command::CommandRequest& req, int timeout_ms) {
     for (int i = 0; i < timeout_ms / 5; ++i) {
       if (sub.poll(req)) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -229,10 +229,10 @@ TEST_F(CommandLink, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCal
   ASSERT_TRUE(w.write(bad));
   ASSERT_TRUE(w.write(command(2, 99)));
   ASSERT_TRUE(w.write(command(3, 1)));  // arm
-  CommandRequest req;
+  command::CommandRequest req;
   ASSERT_TRUE(poll_within(req, 5000));
   EXPECT_EQ(req.request_id, 3u);
-  EXPECT_EQ(req.kind, CommandKind::Arm);
+  EXPECT_EQ(req.kind, command::CommandKind::Arm);
   EXPECT_EQ(sub.rejected(), 2u);
   ASSERT_TRUE(sub.ack(req, true, ""));
   std::map<std::uint32_t, lfc_msgs::msg::CommandAck> by_id;
@@ -249,7 +249,7 @@ TEST_F(CommandLink, InvalidCommandsAreRejectedWithAReasonAndValidOnesReachTheCal
 
 TEST_F(CommandLink, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
   ASSERT_TRUE(w.write(command(9, 4)));  // land
-  CommandRequest req;
+  command::CommandRequest req;
   ASSERT_TRUE(poll_within(req, 5000));
   ASSERT_TRUE(sub.ack(req, true, ""));
   ASSERT_TRUE(w.write(command(9, 4)));  // the sender did not see the ack in time and repeats
@@ -266,7 +266,7 @@ TEST_F(CommandLink, ARepeatedRequestIsPassedOnOnceAndItsAckResent) {
 TEST_F(CommandLink, AReplayFromAnotherWriterAndAStaleStampAreRejectedWithTheReasonInTheAck) {
   // GIVEN client 0x1f's command 20 accepted
   ASSERT_TRUE(w.write(command(20, 4)));
-  CommandRequest req;
+  command::CommandRequest req;
   ASSERT_TRUE(poll_within(req, 5000));
   ASSERT_TRUE(sub.ack(req, true, ""));
   // WHEN a recording of it is played back by another writer, and a new command is stamped 10 s ago

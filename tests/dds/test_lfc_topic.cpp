@@ -113,12 +113,12 @@ TEST(LfcTopic, PubPoseFeedsTheMocapReader) {
 TEST(LfcTopic, PubCommandWaitsForTheAckAndReportsRejections) {
   Participant p(test_domain(), default_qos_file());
   const TopicNames topics;  // the defaults: rt/lfc/command and rt/lfc/command_ack
-  CommandSubscriber sub(p, topics, CommandLimits{});
+  CommandSubscriber sub(p, topics, command::CommandLimits{});
   std::atomic<bool> stop{false};
   std::thread daemon([&] {
-    CommandRequest c;
+    command::CommandRequest c;
     while (!stop) {
-      if (sub.poll(c)) sub.ack(c, c.kind != CommandKind::Land, "not flying");
+      if (sub.poll(c)) sub.ack(c, c.kind != command::CommandKind::Land, "not flying");
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
@@ -142,15 +142,15 @@ TEST(LfcTopic, PubCommandWaitsForTheAckAndReportsRejections) {
 TEST(LfcTopic, CommandSessionAcksEachStdinLineAndReportsBadLines) {
   Participant p(test_domain(), default_qos_file());
   const TopicNames topics;
-  CommandSubscriber sub(p, topics, CommandLimits{});
+  CommandSubscriber sub(p, topics, command::CommandLimits{});
   std::atomic<bool> stop{false};
   std::atomic<int> received{0};
   std::thread daemon([&] {
-    CommandRequest c;
+    command::CommandRequest c;
     while (!stop) {
       if (sub.poll(c)) {
         ++received;
-        sub.ack(c, c.kind != CommandKind::Land, "not flying");
+        sub.ack(c, c.kind != command::CommandKind::Land, "not flying");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

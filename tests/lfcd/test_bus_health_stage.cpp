@@ -1,6 +1,8 @@
 // BusHealthStage: the bus report, judged by hand from DroneCAN trackers on the shipped configuration.
 #include "threads/can_interface/bus_health_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>

@@ -1,6 +1,8 @@
 // OutputStage: what the CAN interface sends, decided by hand on the shipped configuration.
 #include "threads/can_interface/output_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+
 #include "lfc/can/dronecan/frames.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,8 @@
 // PositionStage: the position loop's work, driven by hand on the shipped configuration.
 #include "threads/position_loop/position_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>

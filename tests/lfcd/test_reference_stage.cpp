@@ -1,6 +1,8 @@
 // ReferenceStage: the reference generator's work, driven by hand on the shipped configuration.
 #include "threads/reference_generator/reference_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,7 +20,7 @@ class ReferenceStageTest : public ::testing::Test {
 
   /// A healthy bus report and a fresh mocap sample at `pos` (perfect tracking when pos is the
   /// last reference), then one step 10 ms later with `commands`.
-  ReferenceOutputs step(std::span<const dds::CommandRequest> commands = {}, double mocap_age_ms = 2.0) {
+  ReferenceOutputs step(std::span<const command::CommandRequest> commands = {}, double mocap_age_ms = 2.0) {
     now += 10 * kMs;
     mocap.seq++;
     mocap.pos_W_m = pos;
@@ -39,23 +41,23 @@ class ReferenceStageTest : public ::testing::Test {
     return stage.step(in, now);
   }
 
-  static dds::CommandRequest command(dds::CommandKind kind, std::uint32_t id) {
-    dds::CommandRequest r;
+  static command::CommandRequest command(command::CommandKind kind, std::uint32_t id) {
+    command::CommandRequest r;
     r.kind = kind;
     r.raw_kind = static_cast<std::uint8_t>(kind);
     r.request_id = id;
     return r;
   }
 
-  ReferenceOutputs send(dds::CommandKind kind, std::uint32_t id) {
-    const dds::CommandRequest r = command(kind, id);
-    return step(std::span<const dds::CommandRequest>(&r, 1));
+  ReferenceOutputs send(command::CommandKind kind, std::uint32_t id) {
+    const command::CommandRequest r = command(kind, id);
+    return step(std::span<const command::CommandRequest>(&r, 1));
   }
 
   /// Arm (id 1), take off (id 2) and climb with perfect tracking until HOLD.
   void climb_to_hold() {
-    ASSERT_TRUE(send(dds::CommandKind::Arm, 1).answers[0].accepted);
-    ASSERT_TRUE(send(dds::CommandKind::Takeoff, 2).answers[0].accepted);
+    ASSERT_TRUE(send(command::CommandKind::Arm, 1).answers[0].accepted);
+    ASSERT_TRUE(send(command::CommandKind::Takeoff, 2).answers[0].accepted);
     for (int i = 0; i < 1000; ++i) {
       const ReferenceOutputs o = step();
       pos = o.reference.pos_W_m;
@@ -73,7 +75,7 @@ class ReferenceStageTest : public ::testing::Test {
 };
 
 TEST_F(ReferenceStageTest, CommandsAreAnsweredInOrderWithTheirIdsAndEveryTransitionIsHandedOn) {
-  const dds::CommandRequest both[2] = {command(dds::CommandKind::Arm, 7), command(dds::CommandKind::Takeoff, 8)};
+  const command::CommandRequest both[2] = {command(command::CommandKind::Arm, 7), command(command::CommandKind::Takeoff, 8)};
   const ReferenceOutputs o = step(both);
   ASSERT_EQ(o.answers.size(), 2u);
   EXPECT_EQ(o.answers[0].request_id, 7u);
@@ -91,9 +93,9 @@ TEST_F(ReferenceStageTest, CommandsAreAnsweredInOrderWithTheirIdsAndEveryTransit
 }
 
 TEST_F(ReferenceStageTest, UnknownCommandKindIsRejectedByNameKeepingItsNumber) {
-  dds::CommandRequest r = command(dds::CommandKind::Unknown, 3);
+  command::CommandRequest r = command(command::CommandKind::Unknown, 3);
   r.raw_kind = 42;
-  const ReferenceOutputs o = step(std::span<const dds::CommandRequest>(&r, 1));
+  const ReferenceOutputs o = step(std::span<const command::CommandRequest>(&r, 1));
   ASSERT_EQ(o.answers.size(), 1u);
   EXPECT_FALSE(o.answers[0].accepted);
   EXPECT_EQ(o.answers[0].raw_kind, 42u);
@@ -102,9 +104,9 @@ TEST_F(ReferenceStageTest, UnknownCommandKindIsRejectedByNameKeepingItsNumber) {
 }
 
 TEST_F(ReferenceStageTest, ArmingWithoutMocapOrBusIsRefusedAndTheReferenceRestsOnTheVehicle) {
-  const dds::CommandRequest arm = command(dds::CommandKind::Arm, 1);
+  const command::CommandRequest arm = command(command::CommandKind::Arm, 1);
   ReferenceInputs in;
-  in.commands = std::span<const dds::CommandRequest>(&arm, 1);
+  in.commands = std::span<const command::CommandRequest>(&arm, 1);
   const ReferenceOutputs o = stage.step(in, now);
   ASSERT_EQ(o.answers.size(), 1u);
   EXPECT_FALSE(o.answers[0].accepted);
@@ -114,8 +116,8 @@ TEST_F(ReferenceStageTest, ArmingWithoutMocapOrBusIsRefusedAndTheReferenceRestsO
 }
 
 TEST_F(ReferenceStageTest, TakeoffClimbsAtTheTakeoffSpeedToTheTakeoffHeightThenHolds) {
-  ASSERT_TRUE(send(dds::CommandKind::Arm, 1).answers[0].accepted);
-  ASSERT_TRUE(send(dds::CommandKind::Takeoff, 2).answers[0].accepted);
+  ASSERT_TRUE(send(command::CommandKind::Arm, 1).answers[0].accepted);
+  ASSERT_TRUE(send(command::CommandKind::Takeoff, 2).answers[0].accepted);
   const double per_step = cfg.reference.takeoff_speed_mps * 0.01;
   double z = step().reference.pos_W_m[2];
   for (int i = 0; i < 20; ++i) {
@@ -139,7 +141,7 @@ TEST_F(ReferenceStageTest, TakeoffClimbsAtTheTakeoffSpeedToTheTakeoffHeightThenH
 
 TEST_F(ReferenceStageTest, LandDescendsAtTheLandSpeed) {
   ASSERT_NO_FATAL_FAILURE(climb_to_hold());
-  ASSERT_TRUE(send(dds::CommandKind::Land, 3).answers[0].accepted);
+  ASSERT_TRUE(send(command::CommandKind::Land, 3).answers[0].accepted);
   double z = step().reference.pos_W_m[2];
   for (int i = 0; i < 20; ++i) {
     const ReferenceOutputs o = step();
@@ -152,7 +154,7 @@ TEST_F(ReferenceStageTest, LandDescendsAtTheLandSpeed) {
 
 TEST_F(ReferenceStageTest, MissionFollowsTheLeaderAndAnObstacleNearTheVehicleActsThroughTheField) {
   ASSERT_NO_FATAL_FAILURE(climb_to_hold());
-  ASSERT_TRUE(send(dds::CommandKind::StartTrajectory, 3).answers[0].accepted);
+  ASSERT_TRUE(send(command::CommandKind::StartTrajectory, 3).answers[0].accepted);
   // No obstacle: V_ob is zero, the ideal is the mission's leader, metrics are handed on.
   std::uint64_t samples = 0;
   for (int i = 0; i < 50; ++i) {
@@ -185,7 +187,7 @@ TEST_F(ReferenceStageTest, MissionFollowsTheLeaderAndAnObstacleNearTheVehicleAct
 
 TEST_F(ReferenceStageTest, AnObstacleFasterThanTheReferenceIsReportedOncePerEncounterAndCounted) {
   ASSERT_NO_FATAL_FAILURE(climb_to_hold());
-  ASSERT_TRUE(send(dds::CommandKind::StartTrajectory, 3).answers[0].accepted);
+  ASSERT_TRUE(send(command::CommandKind::StartTrajectory, 3).answers[0].accepted);
   for (int i = 0; i < 20; ++i) pos = step().reference.pos_W_m;
   // A sphere rushing at the vehicle along -x at 8 m/s (max_ref_speed_mps is 3): no rate of the
   // reference keeps its keep-out once it is close.

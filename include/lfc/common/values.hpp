@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 namespace lfc {
 
@@ -17,6 +18,22 @@ using Vec3 = std::array<double, 3>;
 using Quat = std::array<double, 4>;  ///< w, x, y, z
 
 inline constexpr Quat kIdentityQuat{1.0, 0.0, 0.0, 0.0};
+
+/// A fixed-capacity, NUL-terminated text field (reasons, names) that keeps values trivially
+/// copyable. Longer input is truncated. RT-safe.
+template <std::size_t N>
+struct FixedText {
+  std::array<char, N> chars{};
+  FixedText() = default;
+  FixedText(std::string_view s) { assign(s); }  // NOLINT: implicit on purpose
+  void assign(std::string_view s) noexcept {
+    const std::size_t n = s.size() < N - 1 ? s.size() : N - 1;
+    for (std::size_t i = 0; i < n; ++i) chars[i] = s[i];
+    chars[n] = '\0';
+  }
+  [[nodiscard]] std::string_view view() const noexcept { return {chars.data()}; }
+  [[nodiscard]] bool empty() const noexcept { return chars[0] == '\0'; }
+};
 
 /// Obstacles: one form from the DDS take (rt/lfc/obstacles, or a mocap body) to the guidance's
 /// edge (lfc::guidance::ObstacleState::from), through lfcd's latest-value buffer.

@@ -2,7 +2,7 @@
 // Commands in, acknowledgements out: rt/lfc/command (lfc_msgs/msg/Command) and
 // rt/lfc/command_ack (lfc_msgs/msg/CommandAck), both QoS class Command (reliable, volatile).
 //
-// poll() takes the next Command and validates it (CommandValidator: unknown kind, NaN, out of
+// poll() takes the next Command and validates it (command::CommandValidator: unknown kind, NaN, out of
 // range). An invalid one is answered at once with accepted=false and the reason, and skipped;
 // a valid one is returned for the daemon's state machine, which must answer it with ack().
 //
@@ -10,7 +10,7 @@
 // a sample written while the reader is still discovering it). A repeat of (sender, request_id)
 // among the last 64 commands is not passed on again: its ack is re-sent if there is one.
 //
-// Replays (lfc/dds/replay_guard.hpp): any other command passes the ReplayGuard first (client_id,
+// Replays (lfc/command/replay_guard.hpp): any other command passes the command::ReplayGuard first (client_id,
 // request_id above that client's last, stamp within dds.commands.stamp_window_ms of this
 // computer's CLOCK_REALTIME); a refused one is answered with accepted=false and the guard's
 // reason, and counted in replays_refused().
@@ -18,7 +18,7 @@
 // Not RT-safe (DDS writes); run it from the daemon's non-RT command thread, waiting on
 // condition() in a WaitSet or polling. Construction throws DdsError. Not copyable.
 
-#include "lfc/dds/command_validator.hpp"
+#include "lfc/command/validator.hpp"
 #include "lfc/dds/config.hpp"
 #include "lfc/dds/entities.hpp"
 
@@ -33,18 +33,18 @@ namespace lfc::dds {
 
 class CommandSubscriber {
  public:
-  CommandSubscriber(Participant& p, const TopicNames& topics, const CommandLimits& limits);
+  CommandSubscriber(Participant& p, const TopicNames& topics, const command::CommandLimits& limits);
   /// Takes queued commands until a valid one is found (true, in `out`) or none is left (false).
-  bool poll(CommandRequest& out);
+  bool poll(command::CommandRequest& out);
   /// Answers a command returned by poll().
-  bool ack(const CommandRequest& c, bool accepted, std::string_view reason);
+  bool ack(const command::CommandRequest& c, bool accepted, std::string_view reason);
   /// Data-available condition of the command reader, for the caller's WaitSet.
   [[nodiscard]] fdds::StatusCondition& condition() noexcept;
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   /// The last command poll() rejected itself (validation or replay guard) with its reason, for
   /// the caller's log: the ack carries the same reason.
-  [[nodiscard]] const CommandAckOut& last_rejection() const noexcept { return last_rejection_; }
+  [[nodiscard]] const command::CommandAck& last_rejection() const noexcept { return last_rejection_; }
   [[nodiscard]] std::uint64_t duplicates() const noexcept { return duplicates_; }
   [[nodiscard]] std::uint64_t replays_refused() const noexcept { return replays_refused_; }
   /// Command writers this subscriber's reader has matched, and ack readers its ack writer has
@@ -54,8 +54,8 @@ class CommandSubscriber {
   [[nodiscard]] int matched_ack_readers() const noexcept { return ack_writer_.status().matched.load(); }
 
  private:
-  CommandValidator validator_;
-  ReplayGuard replay_guard_;
+  command::CommandValidator validator_;
+  command::ReplayGuard replay_guard_;
   Reader<lfc_msgs::msg::CommandPubSubType> reader_;
   Writer<lfc_msgs::msg::CommandAckPubSubType> ack_writer_;
   lfc_msgs::msg::Command sample_;
@@ -63,7 +63,7 @@ class CommandSubscriber {
   fdds::SampleInfo info_;
   std::uint64_t received_ = 0;
   std::uint64_t rejected_ = 0;
-  CommandAckOut last_rejection_;
+  command::CommandAck last_rejection_;
   std::uint64_t duplicates_ = 0;
   std::uint64_t replays_refused_ = 0;
 
@@ -72,9 +72,9 @@ class CommandSubscriber {
     std::uint32_t request_id = 0;
     std::uint64_t client_id = 0;
     bool acked = false;
-    CommandAckOut ack;
+    command::CommandAck ack;
   };
-  void reject(const CommandRequest& c, const FixedText<129>& reason);
+  void reject(const command::CommandRequest& c, const FixedText<129>& reason);
   Seen* find_seen(const fdds::InstanceHandle_t& sender, std::uint32_t request_id);
   std::array<Seen, 64> seen_{};
   std::size_t seen_next_ = 0;

@@ -16,13 +16,13 @@
 //       source: both                      # array | bodies | both
 //       body_timeout_ms: 500              # >= two mocap periods
 //       bodies: [{topic, id, shape, radius_m, height_m, detection_radius_m, zone_gain_mps, zone_extent_m}]
-//     commands:                           # CommandLimits fields
+//     commands:                           # command::CommandLimits fields
 //       max_altitude_m: 3.0
 //     security:                           # DDS Security (lfc/dds/security.hpp); absent: unauthenticated
 //       enclave: /etc/lfc/enclaves/lfc    # an lfc-keystore enclave folder, checked at load
 
 #include "lfc/common/config.hpp"
-#include "lfc/dds/command_validator.hpp"
+#include "lfc/command/validator.hpp"
 #include "lfc/mocap/filter.hpp"
 #include "lfc/dds/obstacle_input.hpp"
 
@@ -52,7 +52,7 @@ struct DdsConfig {
   std::string qos_file;  // absolute path after loading; defaults to the installed profile
   TopicNames topics;
   mocap::MocapConfig mocap;  // dds.mocap (lfc/mocap/filter.hpp)
-  CommandLimits command_limits;
+  command::CommandLimits command_limits;
   ObstacleInputConfig obstacles;  // dds.obstacles: the ObstacleArray and/or obstacle rigid bodies from the mocap
   std::string world_frame_id = "world";  // header.frame_id of published poses
   std::string body_frame_id = "base_link";

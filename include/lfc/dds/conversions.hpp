@@ -6,6 +6,7 @@
 // RT-safety: every function here is RT-safe (no allocation beyond a message's own string
 // members, which stay within capacity once a message object is reused), except where noted.
 
+#include "lfc/command/command.hpp"
 #include "lfc/dds/types.hpp"
 
 #include "builtin_interfaces/msg/Time.h"
@@ -48,11 +49,11 @@ void to_msg(const Eigen::Vector3d& pos_W_m, const Eigen::Quaterniond& q_WB, std:
 const char* obstacles_from_msg(const lfc_msgs::msg::ObstacleArray& m, ObstacleSet& out) noexcept;
 void to_msg(const ObstacleSet& in, const std::string& frame_id, lfc_msgs::msg::ObstacleArray& m);
 
-/// A Command as received; validation is CommandValidator's job.
-[[nodiscard]] CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept;
-void to_msg(const CommandRequest& in, lfc_msgs::msg::Command& m);
-void to_msg(const CommandAckOut& in, lfc_msgs::msg::CommandAck& m);
-[[nodiscard]] CommandAckOut ack_from_msg(const lfc_msgs::msg::CommandAck& m);
+/// A Command as received; validation is command::CommandValidator's job.
+[[nodiscard]] command::CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept;
+void to_msg(const command::CommandRequest& in, lfc_msgs::msg::Command& m);
+void to_msg(const command::CommandAck& in, lfc_msgs::msg::CommandAck& m);
+[[nodiscard]] command::CommandAck ack_from_msg(const lfc_msgs::msg::CommandAck& m);
 
 // --- outputs ----------------------------------------------------------------------------------
 

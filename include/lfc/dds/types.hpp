@@ -23,21 +23,7 @@
 
 namespace lfc::dds {
 
-/// A fixed-capacity, NUL-terminated text field (reasons, names) that keeps values trivially
-/// copyable. Longer input is truncated. RT-safe.
-template <std::size_t N>
-struct FixedText {
-  std::array<char, N> chars{};
-  FixedText() = default;
-  FixedText(std::string_view s) { assign(s); }  // NOLINT: implicit on purpose
-  void assign(std::string_view s) noexcept {
-    const std::size_t n = s.size() < N - 1 ? s.size() : N - 1;
-    for (std::size_t i = 0; i < n; ++i) chars[i] = s[i];
-    chars[n] = '\0';
-  }
-  [[nodiscard]] std::string_view view() const noexcept { return {chars.data()}; }
-  [[nodiscard]] bool empty() const noexcept { return chars[0] == '\0'; }
-};
+using lfc::FixedText;  // values.hpp
 
 // One processed mocap pose of the vehicle's rigid body is lfc::MocapState (values.hpp): the
 // processor writes it, the mocap thread hands it on as it is.
@@ -49,43 +35,8 @@ using lfc::Obstacle;
 using lfc::ObstacleSet;
 using lfc::ObstacleShape;
 
-/// The command kinds (values = lfc_msgs::msg::Command_Constants).
-enum class CommandKind : std::uint8_t {
-  Unknown = 0,
-  Arm = 1,
-  Disarm = 2,
-  Takeoff = 3,
-  Land = 4,
-  StartTrajectory = 5,
-  StopTrajectory = 6,
-  Kill = 7,
-};
-[[nodiscard]] std::string_view to_string(CommandKind k) noexcept;
-/// Parses "arm", "takeoff", "start_trajectory"...; Unknown when not a kind.
-[[nodiscard]] CommandKind command_kind_from_string(std::string_view s) noexcept;
-
-/// A command that passed validation, for the daemon's state machine.
-struct CommandRequest {
-  std::uint32_t request_id = 0;
-  std::uint64_t client_id = 0;       // the sender; 0 = none (refused by the replay guard)
-  std::int64_t stamp_ns = 0;         // the sender's CLOCK_REALTIME stamp; to_msg() stamps now when 0
-  CommandKind kind = CommandKind::Unknown;
-  std::uint8_t raw_kind = 0;         // as received (Unknown kinds keep their number here)
-  double altitude_m = 0.0;           // Takeoff
-  FixedText<65> trajectory;          // StartTrajectory
-  Eigen::Vector3d target_W_m = Eigen::Vector3d::Zero();  // StartTrajectory
-  double speed_mps = 0.0;            // StartTrajectory
-  double duration_s = 0.0;           // StartTrajectory; 0 = until stopped
-  std::int64_t receive_stamp_ns = 0;
-};
-
-struct CommandAckOut {
-  std::uint32_t request_id = 0;
-  std::uint64_t client_id = 0;
-  std::uint8_t raw_kind = 0;
-  bool accepted = false;
-  FixedText<129> reason;  // empty when accepted
-};
+// Commands and their acks are lfc::command::CommandRequest / CommandAck (lfc/command/command.hpp):
+// conversions.hpp converts them at the DDS edge.
 
 /// Vehicle state for rt/lfc/odom (nav_msgs/msg/Odometry).
 struct StateOut {

@@ -17,29 +17,18 @@
 // exits with status 2. Not RT-safe.
 
 #include "lfc/dds/config.hpp"
-#include "lfc/guidance/trajectory.hpp"
 #include "lfc/lfcd/config.hpp"
-#include "lfc/model/vehicle.hpp"
+#include "lfc/lfcd/stage_config.hpp"
 #include "lfc/rt/thread.hpp"
-#include "lfc/scenario/scenario.hpp"
 
 #include <string>
 
 namespace lfc::lfcd {
 
-struct ReferenceConfig {
-  double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
-  double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
-  double hover_filter_s = 1.0;     ///< time constant of the hover-thrust estimate
-};
-
-struct DaemonConfig {
+/// The stages' part (StageConfig, stage_config.hpp) and what only the daemon's I/O and threads
+/// use: file names, thread set-up, telemetry, DDS, statistics.
+struct DaemonConfig : StageConfig {
   std::string file;
-  OutputMode output_mode = OutputMode::kAttitude;
-  model::VehicleParams vehicle;
-  scenario::GainSet gains;
-  guidance::Trajectory mission = guidance::Trajectory::hover(Eigen::Vector3d::Zero());
-  double mission_duration_s = 0.0;
   std::string mission_name;
   std::string mission_file;  ///< where each named file was found (lfcd --check-config says)
   std::string vehicle_file;
@@ -48,11 +37,7 @@ struct DaemonConfig {
   rt::ThreadConfig reference_thread;
   rt::ThreadConfig position_thread;
   rt::ThreadConfig can_thread;
-  flight::Config flight;
-  flight::LevelDescent::Config descent;
-  CanConfig can;
   TelemetryConfig telemetry;
-  ReferenceConfig reference;
   dds::DdsConfig dds;
   std::string stats_file;
 

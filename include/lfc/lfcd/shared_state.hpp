@@ -133,7 +133,7 @@ struct StageStamps {
 /// One state-machine answer for the command thread to acknowledge.
 struct CommandAnswer {
   std::uint32_t request_id = 0;
-  std::uint64_t client_id = 0;  ///< echoed in the ack (lfc/dds/replay_guard.hpp)
+  std::uint64_t client_id = 0;  ///< echoed in the ack (lfc/command/replay_guard.hpp)
   std::uint8_t raw_kind = 0;
   bool accepted = false;
   const char* reason = "";  ///< static text (flight::to_string)

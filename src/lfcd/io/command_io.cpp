@@ -14,7 +14,7 @@ namespace lfc::lfcd {
 CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands,
                      AnswerQueue& answers, rt::LatestValue<ObstacleSet>& obstacles,
                      rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
-    : commands_in_(participant, config.dds.topics, dds::CommandLimits{}),
+    : commands_in_(participant, config.dds.topics, command::CommandLimits{}),
       obstacles_in_(participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
       mission_name_(config.mission_name),
       commands_(commands),
@@ -118,38 +118,38 @@ void CommandIo::loop() {
       override_.write(ov_);
       can_wake_.signal();
     }
-    dds::CommandRequest req;
+    command::CommandRequest req;
     const auto log_rejections = [this] {  // validation and replay-guard refusals, acked by poll()
       if (commands_in_.rejected() == rejections_logged_) return;
-      const dds::CommandAckOut& r = commands_in_.last_rejection();
+      const command::CommandAck& r = commands_in_.last_rejection();
       spdlog::warn("{} command(s) rejected on arrival; last: id {} from client {:016x}: {}",
                    commands_in_.rejected() - rejections_logged_, r.request_id, r.client_id, r.reason.view());
       rejections_logged_ = commands_in_.rejected();
     };
     while (commands_in_.poll(req)) {
       log_rejections();
-      spdlog::info("command {} (id {})", dds::to_string(req.kind), req.request_id);
-      if (req.kind == dds::CommandKind::Kill) {
+      spdlog::info("command {} (id {})", command::to_string(req.kind), req.request_id);
+      if (req.kind == command::CommandKind::Kill) {
         ov_.kill = true;
         override_.write(ov_);
         can_wake_.signal();  // stop frames go out now, not at the next mocap sample
       }
-      if (req.kind == dds::CommandKind::StartTrajectory && req.trajectory.view() != mission_name_) {
+      if (req.kind == command::CommandKind::StartTrajectory && req.trajectory.view() != mission_name_) {
         // One mission per daemon (config `mission:`): a different name is a mistake, not a request.
         const std::string why = "rejected: unknown trajectory '" + std::string(req.trajectory.view()) +
                                 "': this daemon flies '" + mission_name_ + "' (config mission:)";
         commands_in_.ack(req, false, why);
-        spdlog::warn("command {} (id {}) {}", dds::to_string(req.kind), req.request_id, why);
+        spdlog::warn("command {} (id {}) {}", command::to_string(req.kind), req.request_id, why);
         continue;
       }
       if (!commands_.try_push(req)) {
         commands_in_.ack(req, false, "rejected: command queue full");
-        spdlog::warn("command {} (id {}) rejected: command queue full", dds::to_string(req.kind), req.request_id);
+        spdlog::warn("command {} (id {}) rejected: command queue full", command::to_string(req.kind), req.request_id);
       }
     }
     log_rejections();
     while (CommandAnswer* a = answers_.front()) {
-      dds::CommandRequest r;
+      command::CommandRequest r;
       r.request_id = a->request_id;
       r.client_id = a->client_id;
       r.raw_kind = a->raw_kind;
@@ -159,7 +159,7 @@ void CommandIo::loop() {
       } else {
         spdlog::warn("command id {} {}", a->request_id, a->reason);
       }
-      if (a->accepted && a->raw_kind == static_cast<std::uint8_t>(dds::CommandKind::Disarm) && ov_.kill) {
+      if (a->accepted && a->raw_kind == static_cast<std::uint8_t>(command::CommandKind::Disarm) && ov_.kill) {
         ov_.kill = false;  // KILLED -> DISARMED: the operator reset the kill
         override_.write(ov_);
       }

@@ -4,7 +4,7 @@
 
 namespace lfc::lfcd {
 
-BusHealthStage::BusHealthStage(const DaemonConfig& config) : cfg_(config) {}
+BusHealthStage::BusHealthStage(const StageConfig& config) : cfg_(config) {}
 
 const BusHealth& BusHealthStage::step(const BusReadings& in, std::int64_t now_ns) noexcept {
   BusHealth& h = out_;

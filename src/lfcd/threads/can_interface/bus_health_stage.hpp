@@ -14,7 +14,7 @@
 // Threading: one caller. RT-safe: no allocation, locks, I/O or clock reads.
 
 #include "lfc/can/dronecan/trackers.hpp"
-#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/stage_config.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 
 #include <array>
@@ -34,12 +34,12 @@ struct BusReadings {
 
 class BusHealthStage {
  public:
-  explicit BusHealthStage(const DaemonConfig& config);
+  explicit BusHealthStage(const StageConfig& config);
   /// The report at now_ns (CLOCK_MONOTONIC). Valid until the next step. RT-safe.
   const BusHealth& step(const BusReadings& in, std::int64_t now_ns) noexcept;
 
  private:
-  const DaemonConfig& cfg_;
+  const StageConfig& cfg_;
   BusHealth out_{};
   std::array<std::uint32_t, kMaxEscs> err_base_{};
   std::int64_t err_window_start_ns_ = 0;

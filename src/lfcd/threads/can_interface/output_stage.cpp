@@ -7,7 +7,7 @@
 
 namespace lfc::lfcd {
 
-OutputStage::OutputStage(const DaemonConfig& config)
+OutputStage::OutputStage(const StageConfig& config)
     : cfg_(config), attitude_(config.gains.attitude, config.vehicle), mixer_(config.vehicle) {}
 
 const Eigen::Vector3d& MocapRate::update(const Eigen::Quaterniond& q_WB, std::int64_t capture_ns) noexcept {

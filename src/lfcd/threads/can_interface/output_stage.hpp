@@ -20,7 +20,7 @@
 
 #include "lfc/can/dronecan/messages.hpp"
 #include "lfc/control/attitude_controller.hpp"
-#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/stage_config.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 #include "lfc/model/mixer.hpp"
 
@@ -64,14 +64,14 @@ struct OutputDecision {
 
 class OutputStage {
  public:
-  explicit OutputStage(const DaemonConfig& config);
+  explicit OutputStage(const StageConfig& config);
   /// The decision at now_ns (CLOCK_MONOTONIC). Valid until the next step. RT-safe.
   const OutputDecision& step(const OutputInputs& in, std::int64_t now_ns) noexcept;
 
  private:
   void motors(const AttitudeCommand& c, const dronecan::AhrsSolution* a, double dt_s) noexcept;
 
-  const DaemonConfig& cfg_;
+  const StageConfig& cfg_;
   control::AttitudeController attitude_;
   model::Mixer mixer_;
   model::MixerOutput mix_{};

@@ -7,7 +7,7 @@
 
 namespace lfc::lfcd {
 
-PositionStage::PositionStage(const DaemonConfig& config)
+PositionStage::PositionStage(const StageConfig& config)
     : cfg_(config), ctl_(config.gains.position, config.vehicle), descent_(config.descent) {
   hover_N_ = cfg_.vehicle.hover_thrust_N();
   max_thrust_N_ = 4.0 * cfg_.vehicle.max_motor_thrust_N();

@@ -14,21 +14,21 @@
 
 #include "lfc/control/position_controller.hpp"
 #include "lfc/flight/level_descent.hpp"
-#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/stage_config.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 
 namespace lfc::lfcd {
 
 class PositionStage {
  public:
-  explicit PositionStage(const DaemonConfig& config);
+  explicit PositionStage(const StageConfig& config);
   /// The command for reference `r` at now_ns (CLOCK_MONOTONIC); position_done_ns is left for
   /// the shell to stamp. Valid until the next step. RT-safe.
   const AttitudeCommand& step(const ReferenceState& r, std::int64_t now_ns) noexcept;
   [[nodiscard]] double hover_thrust_N() const noexcept { return hover_N_; }
 
  private:
-  const DaemonConfig& cfg_;
+  const StageConfig& cfg_;
   control::PositionController ctl_;
   flight::LevelDescent descent_;
   AttitudeCommand cmd_{};

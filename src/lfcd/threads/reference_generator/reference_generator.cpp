@@ -20,12 +20,12 @@ void ReferenceGenerator::cycle(rt::CycleContext& ctx) noexcept {
   if (obstacles_version_ > 0) in.obstacles = &obstacles_;
   std::size_t n = 0;
   while (n < commands_.size()) {
-    const dds::CommandRequest* req = buf_.commands.front();
+    const command::CommandRequest* req = buf_.commands.front();
     if (req == nullptr) break;
     commands_[n++] = *req;
     buf_.commands.pop();
   }
-  in.commands = std::span<const dds::CommandRequest>(commands_.data(), n);
+  in.commands = std::span<const command::CommandRequest>(commands_.data(), n);
 
   const ReferenceOutputs out = stage_.step(in, ctx.woke_ns);
   for (const CommandAnswer& a : out.answers) buf_.answers.try_push(a);  // a full queue drops (and counts) an ack

@@ -23,7 +23,7 @@
 
 namespace lfc::lfcd {
 
-using CommandQueue = rt::SpscQueue<dds::CommandRequest, kCommandQueueDepth>;
+using CommandQueue = rt::SpscQueue<command::CommandRequest, kCommandQueueDepth>;
 using AnswerQueue = rt::SpscQueue<CommandAnswer, kCommandQueueDepth>;
 using TransitionQueue = rt::SpscQueue<flight::Transition, 64>;
 
@@ -53,7 +53,7 @@ class ReferenceGenerator {
   SupervisorState supervisor_{};
   ObstacleSet obstacles_{};
   std::uint64_t obstacles_version_ = 0;  ///< of the set in obstacles_ (0: none read yet)
-  std::array<dds::CommandRequest, kCommandQueueDepth> commands_{};
+  std::array<command::CommandRequest, kCommandQueueDepth> commands_{};
 };
 
 }  // namespace lfc::lfcd

@@ -9,22 +9,22 @@ namespace lfc::lfcd {
 
 namespace {
 
-bool to_flight_command(dds::CommandKind k, flight::Command& out) noexcept {
+bool to_flight_command(command::CommandKind k, flight::Command& out) noexcept {
   switch (k) {
-    case dds::CommandKind::Arm: out = flight::Command::kArm; return true;
-    case dds::CommandKind::Disarm: out = flight::Command::kDisarm; return true;
-    case dds::CommandKind::Takeoff: out = flight::Command::kTakeoff; return true;
-    case dds::CommandKind::Land: out = flight::Command::kLand; return true;
-    case dds::CommandKind::StartTrajectory: out = flight::Command::kMission; return true;
-    case dds::CommandKind::StopTrajectory: out = flight::Command::kHold; return true;
-    case dds::CommandKind::Kill: out = flight::Command::kKill; return true;
+    case command::CommandKind::Arm: out = flight::Command::kArm; return true;
+    case command::CommandKind::Disarm: out = flight::Command::kDisarm; return true;
+    case command::CommandKind::Takeoff: out = flight::Command::kTakeoff; return true;
+    case command::CommandKind::Land: out = flight::Command::kLand; return true;
+    case command::CommandKind::StartTrajectory: out = flight::Command::kMission; return true;
+    case command::CommandKind::StopTrajectory: out = flight::Command::kHold; return true;
+    case command::CommandKind::Kill: out = flight::Command::kKill; return true;
     default: return false;
   }
 }
 
 }  // namespace
 
-ReferenceStage::ReferenceStage(const DaemonConfig& config)
+ReferenceStage::ReferenceStage(const StageConfig& config)
     : cfg_(config), sm_(config.flight), lfc_(config.gains.lfc, config.vehicle.body_radius_m) {}
 
 namespace {
@@ -57,9 +57,9 @@ flight::Inputs ReferenceStage::judge(const ReferenceInputs& in, std::int64_t now
   return f;
 }
 
-void ReferenceStage::answer(std::span<const dds::CommandRequest> commands, const flight::Inputs& in) noexcept {
+void ReferenceStage::answer(std::span<const command::CommandRequest> commands, const flight::Inputs& in) noexcept {
   answer_count_ = 0;
-  for (const dds::CommandRequest& req : commands) {
+  for (const command::CommandRequest& req : commands) {
     if (answer_count_ == answers_.size()) break;
     CommandAnswer& a = answers_[answer_count_++];
     a = CommandAnswer{};

@@ -15,11 +15,11 @@
 // Threading: one caller. RT-safe: no allocation after construction (obstacle storage and the
 // answers are fixed arrays), no locks, no I/O, no clock reads.
 
-#include "lfc/dds/types.hpp"
+#include "lfc/command/command.hpp"
 #include "lfc/flight/state_machine.hpp"
 #include "lfc/guidance/lfc_generator.hpp"
 #include "lfc/guidance/obstacle.hpp"
-#include "lfc/lfcd/daemon_config.hpp"
+#include "lfc/lfcd/stage_config.hpp"
 #include "lfc/lfcd/shared_state.hpp"
 
 #include <array>
@@ -49,7 +49,7 @@ struct ReferenceInputs {
   BusHealth bus{};  ///< default (stamp_ns 0): the CAN thread has not reported
   const SupervisorState* supervisor = nullptr;
   const ObstacleSet* obstacles = nullptr;
-  std::span<const dds::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
+  std::span<const command::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
 };
 
 /// What one step produced. The references stay valid until the next step.
@@ -62,7 +62,7 @@ struct ReferenceOutputs {
 
 class ReferenceStage {
  public:
-  explicit ReferenceStage(const DaemonConfig& config);
+  explicit ReferenceStage(const StageConfig& config);
 
   /// One cycle at now_ns (CLOCK_MONOTONIC). RT-safe.
   ReferenceOutputs step(const ReferenceInputs& in, std::int64_t now_ns) noexcept;
@@ -71,12 +71,12 @@ class ReferenceStage {
   [[nodiscard]] flight::Inputs judge(const ReferenceInputs& in, std::int64_t now_ns) const noexcept;
 
  private:
-  void answer(std::span<const dds::CommandRequest> commands, const flight::Inputs& in) noexcept;
+  void answer(std::span<const command::CommandRequest> commands, const flight::Inputs& in) noexcept;
   void build_reference(const flight::Output& o, const MocapState& m, const ObstacleSet* obstacles,
                        std::int64_t now_ns, double dt_s) noexcept;
   bool track_mission(const Eigen::Vector3d& p_W_m, std::size_t n_obstacles, bool mission_ended) noexcept;
 
-  const DaemonConfig& cfg_;
+  const StageConfig& cfg_;
   flight::StateMachine sm_;
   guidance::LfcGenerator lfc_;
   std::array<guidance::ObstacleState, kMaxObstacles> obstacles_{};

@@ -1,10 +1,10 @@
-#include "lfc/dds/command_validator.hpp"
+#include "lfc/command/validator.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-namespace lfc::dds {
+namespace lfc::command {
 namespace {
 
 bool in_range(double v, double lo, double hi, const char* field, FixedText<129>& reason) {
@@ -13,33 +13,43 @@ bool in_range(double v, double lo, double hi, const char* field, FixedText<129>&
   return false;
 }
 
+bool below_on_every_axis(const Vec3& lo, const Vec3& hi) {
+  return lo[0] < hi[0] && lo[1] < hi[1] && lo[2] < hi[2];
+}
+
 }  // namespace
+
+const std::array<lfc::config::NumberKey<CommandLimits>, 4>& CommandLimits::number_keys() {
+  using lfc::config::Range;
+  static const std::array<lfc::config::NumberKey<CommandLimits>, 4> keys{{
+      {"min_altitude_m", &CommandLimits::min_altitude_m, Range{0.0, 100.0}},
+      {"max_altitude_m", &CommandLimits::max_altitude_m, Range{0.0, 100.0}},
+      {"max_speed_mps", &CommandLimits::max_speed_mps, Range{0.01, 50.0}},
+      {"max_duration_s", &CommandLimits::max_duration_s, Range{0.0, 86400.0}},
+  }};
+  return keys;
+}
 
 CommandLimits command_limits_from_section(const lfc::config::Section& s) {
   using lfc::config::Range;
   CommandLimits l;
-  l.min_altitude_m = s.number("min_altitude_m", l.min_altitude_m, Range{0.0, 100.0});
-  l.max_altitude_m = s.number("max_altitude_m", l.max_altitude_m, Range{0.0, 100.0});
-  l.max_speed_mps = s.number("max_speed_mps", l.max_speed_mps, Range{0.01, 50.0});
-  l.max_duration_s = s.number("max_duration_s", l.max_duration_s, Range{0.0, 86400.0});
-  const auto lo = s.numbers<3>("arena_min_W_m", {l.arena_min_W_m.x(), l.arena_min_W_m.y(), l.arena_min_W_m.z()},
-                               Range{-1000.0, 1000.0});
-  const auto hi = s.numbers<3>("arena_max_W_m", {l.arena_max_W_m.x(), l.arena_max_W_m.y(), l.arena_max_W_m.z()},
-                               Range{-1000.0, 1000.0});
+  lfc::config::read_numbers(s, l, CommandLimits::number_keys());
+  l.arena_min_W_m = s.numbers<3>("arena_min_W_m", l.arena_min_W_m, Range{-1000.0, 1000.0});
+  l.arena_max_W_m = s.numbers<3>("arena_max_W_m", l.arena_max_W_m, Range{-1000.0, 1000.0});
   l.replay.enabled = s.boolean("replay_protection", l.replay.enabled);
   l.replay.stamp_window_ms = s.number("stamp_window_ms", l.replay.stamp_window_ms, Range{0.0, 600000.0, true});
-  l.arena_min_W_m = {lo[0], lo[1], lo[2]};
-  l.arena_max_W_m = {hi[0], hi[1], hi[2]};
   if (l.min_altitude_m > l.max_altitude_m) throw s.error("min_altitude_m", "must not exceed max_altitude_m");
-  if ((l.arena_min_W_m.array() >= l.arena_max_W_m.array()).any()) {
+  if (!below_on_every_axis(l.arena_min_W_m, l.arena_max_W_m)) {
     throw s.error("arena_min_W_m", "must be below arena_max_W_m on every axis");
   }
   return l;
 }
 
 CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
-  if (!(limits.min_altitude_m <= limits.max_altitude_m) || !(limits.max_speed_mps > 0.0) ||
-      !(limits.max_duration_s >= 0.0) || (limits.arena_min_W_m.array() >= limits.arena_max_W_m.array()).any()) {
+  bool in_table = true;
+  for (const auto& k : CommandLimits::number_keys()) in_table = in_table && k.range.contains(limits.*k.field);
+  if (!in_table || !(limits.min_altitude_m <= limits.max_altitude_m) ||
+      !below_on_every_axis(limits.arena_min_W_m, limits.arena_max_W_m)) {
     throw std::invalid_argument("CommandValidator: inconsistent limits (altitude, speed, duration or arena box)");
   }
 }
@@ -77,4 +87,4 @@ bool CommandValidator::validate(const CommandRequest& c, FixedText<129>& reason)
   return false;
 }
 
-}  // namespace lfc::dds
+}  // namespace lfc::command

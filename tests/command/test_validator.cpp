@@ -1,12 +1,12 @@
 // Command validation: unknown kinds, NaN and out-of-range fields are rejected with a reason
 // naming the field, the value and the range; well-formed commands pass.
-#include "lfc/dds/command_validator.hpp"
+#include "lfc/command/validator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-namespace lfc::dds {
+namespace lfc::command {
 namespace {
 
 CommandRequest make(CommandKind k) {
@@ -51,7 +51,7 @@ TEST(CommandValidator, RejectsOutOfRangeAndNanFields) {
   EXPECT_EQ(why.view(), "altitude_m nan is outside [0.2, 3]");
 
   c = make(CommandKind::StartTrajectory);
-  c.target_W_m.y() = 9.0;
+  c.target_W_m[1] = 9.0;
   EXPECT_FALSE(v.validate(c, why));
   EXPECT_EQ(why.view(), "target_m.y 9 is outside [-5, 5]");
   c = make(CommandKind::StartTrajectory);
@@ -80,7 +80,7 @@ TEST(CommandLimitsFromYaml, ChecksConsistency) {
   const auto ok = lfc::config::Section::load_string("max_altitude_m: 2.5\narena_min_W_m: [-2, -2, 0]\n", "c.yaml");
   const CommandLimits l = command_limits_from_section(ok);
   EXPECT_EQ(l.max_altitude_m, 2.5);
-  EXPECT_EQ(l.arena_min_W_m.x(), -2.0);
+  EXPECT_EQ(l.arena_min_W_m[0], -2.0);
   const auto bad = lfc::config::Section::load_string("min_altitude_m: 3\nmax_altitude_m: 1\n", "c.yaml");
   try {
     (void)command_limits_from_section(bad);
@@ -91,4 +91,4 @@ TEST(CommandLimitsFromYaml, ChecksConsistency) {
 }
 
 }  // namespace
-}  // namespace lfc::dds
+}  // namespace lfc::command

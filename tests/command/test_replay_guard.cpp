@@ -1,15 +1,15 @@
 // Replay guard: per client, request ids must increase and stamps lie within the window; a fixed
 // table of clients whose stale entries are reused; every refusal with its reason.
-#include "lfc/dds/replay_guard.hpp"
+#include "lfc/command/replay_guard.hpp"
 
 #include "lfc/common/config.hpp"
-#include "lfc/dds/command_validator.hpp"
+#include "lfc/command/validator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-namespace lfc::dds {
+namespace lfc::command {
 namespace {
 
 constexpr std::int64_t kNow = 1'800'000'000'000'000'000;  // CLOCK_REALTIME ns
@@ -108,4 +108,4 @@ TEST(ReplayGuard, ConfigKeysAreReadFromTheCommandsSection) {
 }
 
 }  // namespace
-}  // namespace lfc::dds
+}  // namespace lfc::command

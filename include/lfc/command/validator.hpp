@@ -10,19 +10,23 @@
 // std::invalid_argument on inconsistent limits.
 
 #include "lfc/common/config.hpp"
-#include "lfc/dds/replay_guard.hpp"
-#include "lfc/dds/types.hpp"
+#include "lfc/command/replay_guard.hpp"
+#include "lfc/command/command.hpp"
 
-namespace lfc::dds {
+namespace lfc::command {
 
 struct CommandLimits {
   double min_altitude_m = 0.2;
   double max_altitude_m = 3.0;
   double max_speed_mps = 2.0;
   double max_duration_s = 600.0;
-  Eigen::Vector3d arena_min_W_m{-5.0, -5.0, 0.0};  // START_TRAJECTORY targets must lie inside
-  Eigen::Vector3d arena_max_W_m{5.0, 5.0, 3.0};
-  ReplayConfig replay;  // replay_protection, stamp_window_ms (lfc/dds/replay_guard.hpp)
+  Vec3 arena_min_W_m{-5.0, -5.0, 0.0};  // START_TRAJECTORY targets must lie inside
+  Vec3 arena_max_W_m{5.0, 5.0, 3.0};
+  ReplayConfig replay;  // replay_protection, stamp_window_ms (replay_guard.hpp)
+
+  /// The number keys of `dds.commands` and their ranges: loading and the validator's
+  /// consistency check both use this table.
+  static const std::array<lfc::config::NumberKey<CommandLimits>, 4>& number_keys();
 };
 
 /// Reads a `commands` section (keys = field names, arena_*_W_m as [x, y, z], replay_protection
@@ -40,4 +44,4 @@ class CommandValidator {
   CommandLimits limits_;
 };
 
-}  // namespace lfc::dds
+}  // namespace lfc::command

@@ -18,13 +18,13 @@
 // admit() is RT-safe: no allocation, no lock, no exception, snprintf into a fixed buffer.
 // Constructor throws std::invalid_argument on a bad config. Copyable (plain data).
 
-#include "lfc/dds/types.hpp"
+#include "lfc/command/command.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
-namespace lfc::dds {
+namespace lfc::command {
 
 struct ReplayConfig {
   bool enabled = true;            // dds.commands.replay_protection
@@ -58,4 +58,4 @@ class ReplayGuard {
   std::array<Client, kMaxClients> clients_{};
 };
 
-}  // namespace lfc::dds
+}  // namespace lfc::command

@@ -1,4 +1,4 @@
-#include "lfc/dds/replay_guard.hpp"
+#include "lfc/command/replay_guard.hpp"
 
 #include <cinttypes>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace lfc::dds {
+namespace lfc::command {
 
 ReplayGuard::ReplayGuard(const ReplayConfig& config)
     : config_(config), window_ns_(static_cast<std::int64_t>(config.stamp_window_ms * 1e6)) {
@@ -75,4 +75,4 @@ bool ReplayGuard::admit(std::uint64_t client_id, std::uint32_t request_id, std::
   return true;
 }
 
-}  // namespace lfc::dds
+}  // namespace lfc::command

@@ -1,0 +1,32 @@
+#pragma once
+// lfc::lfcd::StageConfig: the part of config/lfcd.yaml that the four RT threads' pure stages
+// (src/lfcd/threads/<thread>/*_stage.*) compute with: output mode, vehicle, gains, mission,
+// flight policy, descent, the CAN bus's health limits and the reference. No DDS, no thread
+// set-up: DaemonConfig (daemon_config.hpp) adds those, so the stages' library needs neither.
+
+#include "lfc/guidance/trajectory.hpp"
+#include "lfc/lfcd/config.hpp"
+#include "lfc/model/vehicle.hpp"
+#include "lfc/scenario/scenario.hpp"
+
+namespace lfc::lfcd {
+
+struct ReferenceConfig {
+  double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
+  double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
+  double hover_filter_s = 1.0;     ///< time constant of the hover-thrust estimate
+};
+
+struct StageConfig {
+  OutputMode output_mode = OutputMode::kAttitude;
+  model::VehicleParams vehicle;
+  scenario::GainSet gains;
+  guidance::Trajectory mission = guidance::Trajectory::hover(Eigen::Vector3d::Zero());
+  double mission_duration_s = 0.0;
+  flight::Config flight;
+  flight::LevelDescent::Config descent;
+  CanConfig can;
+  ReferenceConfig reference;
+};
+
+}  // namespace lfc::lfcd
