@@ -2,14 +2,10 @@
 
 #include "lfc/common/clock.hpp"
 
-#include <fastdds/dds/core/condition/WaitSet.hpp>
-
 #include <cerrno>
 #include <cstdio>
 #include <ctime>
 #include <poll.h>
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 #include <vector>
 
@@ -79,51 +75,58 @@ int run_publisher(const PublisherArgs& args) {
   return 0;
 }
 
-HopSubscriber::HopSubscriber(dds::Participant& p, const std::string& topic, int priority, std::int64_t limit_us)
-    : reader_(p, topic, dds::QosClass::Stream), priority_(priority), hist_(limit_us) {}
-
-HopSubscriber::~HopSubscriber() { stop(); }
-
-void HopSubscriber::start() {
-  stop_.store(false);
-  thread_ = std::thread([this] { loop(); });
+rt::ThreadConfig HopSubscriber::event_mode(rt::ThreadConfig c) {
+  c.name = "hop_subscriber";
+  c.mode = rt::RunMode::kEvent;
+  return c;
 }
 
-void HopSubscriber::stop() noexcept {
-  stop_.store(true);
-  if (thread_.joinable()) thread_.join();
-}
-
-void HopSubscriber::loop() noexcept {
-  if (priority_ > 0) {
-    sched_param sp{};
-    sp.sched_priority = priority_;
-    got_fifo_.store(::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) == 0);
-  }
+HopSubscriber::HopSubscriber(dds::Participant& p, const std::string& topic, const rt::ThreadConfig& thread,
+                             std::int64_t limit_us)
+    : reader_(p, topic, dds::QosClass::Stream),
+      hist_(limit_us),
+      thread_(event_mode(thread), rt::WaitingBody{[this](rt::CycleContext& ctx, std::int64_t timeout) { cycle(ctx, timeout); },
+                                                  [this] { wake_.set_trigger_value(true); }}) {
   namespace fdds = eprosima::fastdds::dds;
-  fdds::WaitSet waitset;
   fdds::StatusCondition& cond = reader_.get()->get_statuscondition();
   cond.set_enabled_statuses(fdds::StatusMask::data_available());
-  waitset.attach_condition(cond);
-  fdds::ConditionSeq active;
-  active.reserve(4);
-  geometry_msgs::msg::PoseStamped sample;
-  sample.header().frame_id().reserve(64);
-  fdds::SampleInfo info;
-  const eprosima::fastrtps::Duration_t timeout(0, 50'000'000);
-  while (!stop_.load(std::memory_order_acquire)) {
-    active.clear();
-    if (waitset.wait(active, timeout) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) continue;
-    while (reader_.take(sample, info)) {
-      const std::int64_t now = lfc::realtime_now_ns();
-      received_.fetch_add(1, std::memory_order_relaxed);
-      if (!recording_.load(std::memory_order_acquire)) continue;
-      const std::int64_t sent = static_cast<std::int64_t>(sample.header().stamp().sec()) * kNsPerS +
-                                static_cast<std::int64_t>(sample.header().stamp().nanosec());
-      hist_.add_ns(now - sent);
-    }
+  waitset_.attach_condition(cond);
+  waitset_.attach_condition(wake_);
+  active_.reserve(4);
+  sample_.header().frame_id().reserve(64);
+}
+
+HopSubscriber::~HopSubscriber() {
+  stop();
+  waitset_.detach_condition(wake_);
+  waitset_.detach_condition(reader_.get()->get_statuscondition());
+}
+
+void HopSubscriber::start() {
+  wake_.set_trigger_value(false);
+  thread_.start();
+}
+
+void HopSubscriber::stop() noexcept { thread_.stop(); }
+
+void HopSubscriber::cycle(rt::CycleContext& ctx, std::int64_t timeout_ns) noexcept {
+  const std::int64_t wait_start = lfc::mono_now_ns();
+  active_.clear();
+  const eprosima::fastrtps::Duration_t timeout(static_cast<std::int32_t>(timeout_ns / kNsPerS),
+                                               static_cast<std::uint32_t>(timeout_ns % kNsPerS));
+  const bool woke = waitset_.wait(active_, timeout) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  ctx.woke_ns = lfc::mono_now_ns();
+  ctx.planned_ns = woke ? ctx.woke_ns : wait_start + timeout_ns;
+  ctx.event_timeout = !woke;
+  eprosima::fastdds::dds::SampleInfo info;
+  while (reader_.take(sample_, info)) {
+    const std::int64_t now = lfc::realtime_now_ns();
+    received_.fetch_add(1, std::memory_order_relaxed);
+    if (!recording_.load(std::memory_order_acquire)) continue;
+    const std::int64_t sent = static_cast<std::int64_t>(sample_.header().stamp().sec()) * kNsPerS +
+                              static_cast<std::int64_t>(sample_.header().stamp().nanosec());
+    hist_.add_ns(now - sent);
   }
-  waitset.detach_condition(cond);
 }
 
 }  // namespace lfc::bench

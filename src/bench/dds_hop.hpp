@@ -11,12 +11,18 @@
 //   'r' resume publishing   'p' pause   'q' (or EOF) quit
 // It prints "sent N" on stdout when it ends (and, with log_stamps, one "s NS" line per sample).
 //
-// Threading: the subscriber owns one thread (SCHED_FIFO at the mocap thread's priority); its
-// histogram is read after stop(). Nothing here is used inside lfcd.
+// Threading: the subscriber owns one lfc::rt::RtThread set up from the mocap thread's
+// ThreadConfig (the same SCHED_FIFO priority, CPUs, stack, memory lock: the daemon's one RT
+// set-up path) whose waiting body waits on the reader's WaitSet; its histogram is read after
+// stop(). Nothing here is used inside lfcd.
 
 #include "us_histogram.hpp"
 
 #include "lfc/dds/entities.hpp"
+#include "lfc/rt/thread.hpp"
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 
@@ -44,8 +50,9 @@ int run_publisher(const PublisherArgs& args);
 
 class HopSubscriber {
  public:
-  /// Creates the reader on `topic`. Throws lfc::dds::DdsError. `priority` 0: SCHED_OTHER.
-  HopSubscriber(dds::Participant& p, const std::string& topic, int priority, std::int64_t limit_us);
+  /// Creates the reader on `topic` and the thread from `thread` (lfcd's mocap_input config; run
+  /// in event mode whatever it says). Throws lfc::dds::DdsError, std::invalid_argument.
+  HopSubscriber(dds::Participant& p, const std::string& topic, const rt::ThreadConfig& thread, std::int64_t limit_us);
   ~HopSubscriber();
   HopSubscriber(const HopSubscriber&) = delete;
   HopSubscriber& operator=(const HopSubscriber&) = delete;
@@ -60,19 +67,21 @@ class HopSubscriber {
   /// Valid after stop().
   [[nodiscard]] const UsHistogram& histogram() const noexcept { return hist_; }
   [[nodiscard]] std::uint64_t received() const noexcept { return received_.load(); }
-  [[nodiscard]] bool got_fifo() const noexcept { return got_fifo_.load(); }
+  [[nodiscard]] bool got_fifo() const noexcept { return thread_.got_fifo(); }
 
  private:
-  void loop() noexcept;
+  void cycle(rt::CycleContext& ctx, std::int64_t timeout_ns) noexcept;
+  static rt::ThreadConfig event_mode(rt::ThreadConfig c);
 
   dds::Reader<geometry_msgs::msg::PoseStampedPubSubType> reader_;
-  int priority_;
   UsHistogram hist_;
   std::atomic<bool> recording_{false};
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> got_fifo_{false};
   std::atomic<std::uint64_t> received_{0};
-  std::thread thread_;
+  eprosima::fastdds::dds::WaitSet waitset_;
+  eprosima::fastdds::dds::GuardCondition wake_;
+  eprosima::fastdds::dds::ConditionSeq active_;
+  geometry_msgs::msg::PoseStamped sample_;
+  rt::RtThread thread_;  // last: its body uses the members above
 };
 
 }  // namespace lfc::bench

@@ -259,7 +259,7 @@ int run(const Options& opt) {
   dds::Participant participant(domain, setup.dds.qos_file, nullptr, setup.dds.enclave);
   std::fprintf(stderr, "lfc-bench: %s\n", participant.security_summary().c_str());
   res.dds_security = participant.security_summary();
-  HopSubscriber hop(participant, kHopTopic, setup.threads.front().second.priority, kHopLimitUs);
+  HopSubscriber hop(participant, kHopTopic, setup.threads.front().second, kHopLimitUs);
   hop.start();
   ChildOptions pub_opts;
   pub_opts.stdin_pipe = true;

@@ -31,6 +31,9 @@ geometry_msgs::msg::Quaternion quat(const Eigen::Quaterniond& q) {
   m.w(q.w());
   return m;
 }
+geometry_msgs::msg::Point point(const Vec3& v) { return point(lfc::eig(v)); }
+geometry_msgs::msg::Vector3 vec(const Vec3& v) { return vec(lfc::eig(v)); }
+geometry_msgs::msg::Quaternion quat(const Quat& q) { return quat(lfc::eigq(q)); }
 Eigen::Vector3d eig(const geometry_msgs::msg::Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d eig(const geometry_msgs::msg::Vector3& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Quaterniond eig(const geometry_msgs::msg::Quaternion& q) { return {q.w(), q.x(), q.y(), q.z()}; }
@@ -204,7 +207,7 @@ void to_msg(const StateOut& in, const std::string& world_frame_id, const std::st
   if (m.child_frame_id() != body_frame_id) m.child_frame_id(body_frame_id);
   m.pose().pose().position(point(in.pos_W_m));
   m.pose().pose().orientation(quat(in.q_WB));
-  const Eigen::Vector3d vel_B = in.q_WB.conjugate() * in.vel_W_mps;
+  const Eigen::Vector3d vel_B = lfc::eigq(in.q_WB).conjugate() * lfc::eig(in.vel_W_mps);
   m.twist().twist().linear(vec(vel_B));
   m.twist().twist().angular(vec(in.omega_B_radps));
 }
@@ -212,10 +215,11 @@ void to_msg(const StateOut& in, const std::string& world_frame_id, const std::st
 StateOut state_from_msg(const nav_msgs::msg::Odometry& m) {
   StateOut s;
   s.stamp_ns = realtime_to_mono_ns(from_time_msg(m.header().stamp()));
-  s.pos_W_m = eig(m.pose().pose().position());
-  s.q_WB = eig(m.pose().pose().orientation());
-  s.vel_W_mps = s.q_WB * eig(m.twist().twist().linear());
-  s.omega_B_radps = eig(m.twist().twist().angular());
+  const Eigen::Quaterniond q_WB = eig(m.pose().pose().orientation());
+  s.pos_W_m = arr(eig(m.pose().pose().position()));
+  s.q_WB = arrq(q_WB);
+  s.vel_W_mps = arr(q_WB * eig(m.twist().twist().linear()));
+  s.omega_B_radps = arr(eig(m.twist().twist().angular()));
   return s;
 }
 

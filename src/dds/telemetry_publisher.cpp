@@ -14,7 +14,7 @@ TelemetryPublisher::TelemetryPublisher(Participant& p, const DdsConfig& cfg)
 
 bool TelemetryPublisher::publish(const StateOut& s) {
   const bool a = odom_.publish(s, world_, body_);
-  const bool b = pose_.publish(s.pos_W_m, s.q_WB, mono_to_realtime_ns(s.stamp_ns), world_);
+  const bool b = pose_.publish(eig(s.pos_W_m), eigq(s.q_WB), mono_to_realtime_ns(s.stamp_ns), world_);
   return a && b;
 }
 bool TelemetryPublisher::publish(const ReferenceOut& r) { return reference_.publish(r, world_); }

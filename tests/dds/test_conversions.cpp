@@ -39,7 +39,7 @@ TEST(Conversions, OdometryTwistIsInTheBodyFrame) {
   StateOut s;
   s.stamp_ns = 1'000;
   s.pos_W_m = {1, 2, 3};
-  s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));  // facing +y
+  s.q_WB = arrq(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())));  // facing +y
   s.vel_W_mps = {0, 1, 0};  // forward
   s.omega_B_radps = {0, 0, 0.3};
   nav_msgs::msg::Odometry m;
@@ -50,7 +50,7 @@ TEST(Conversions, OdometryTwistIsInTheBodyFrame) {
   EXPECT_NEAR(m.twist().twist().linear().y(), 0.0, 1e-12);
   EXPECT_EQ(m.twist().twist().angular().z(), 0.3);
   const StateOut back = state_from_msg(m);
-  EXPECT_NEAR((back.vel_W_mps - s.vel_W_mps).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((eig(back.vel_W_mps) - eig(s.vel_W_mps)).norm(), 0.0, 1e-12);
   EXPECT_EQ(back.pos_W_m, s.pos_W_m);
 }
 

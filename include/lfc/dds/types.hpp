@@ -9,12 +9,8 @@
 // (capture_realtime_ns is the sender's CLOCK_REALTIME stamp, carried as received).
 // "Unset" is written down per field; a default-constructed value is a valid "nothing yet".
 
-#include "lfc/common/eigen_edge.hpp"
-#include "lfc/mocap/filter.hpp"
 #include "lfc/common/values.hpp"
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
+#include "lfc/mocap/filter.hpp"  // MocapCounters (rt/lfc/health)
 
 #include <array>
 #include <cstddef>
@@ -41,22 +37,22 @@ using lfc::ObstacleShape;
 /// Vehicle state for rt/lfc/odom (nav_msgs/msg/Odometry).
 struct StateOut {
   std::int64_t stamp_ns = 0;
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();  // published in B as ROS requires
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();
+  Vec3 pos_W_m{};
+  Vec3 vel_W_mps{};  // published in B as ROS requires
+  Quat q_WB = kIdentityQuat;
+  Vec3 omega_B_radps{};
 };
 
 /// rt/lfc/reference (lfc_msgs/msg/Reference).
 struct ReferenceOut {
   std::int64_t stamp_ns = 0;
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_W_mps2 = Eigen::Vector3d::Zero();
+  Vec3 pos_W_m{};
+  Vec3 vel_W_mps{};
+  Vec3 acc_W_mps2{};
   double yaw_rad = 0.0;
-  Eigen::Vector3d ideal_pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ideal_vel_W_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d obstacle_vel_W_mps = Eigen::Vector3d::Zero();
+  Vec3 ideal_pos_W_m{};
+  Vec3 ideal_vel_W_mps{};
+  Vec3 obstacle_vel_W_mps{};
   std::uint32_t obstacles_in_zone = 0;
 };
 
@@ -64,8 +60,8 @@ struct ReferenceOut {
 struct SetpointOut {
   std::int64_t stamp_ns = 0;
   double thrust_N = 0.0;
-  Eigen::Quaterniond q_WB_des = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d force_W_N = Eigen::Vector3d::Zero();
+  Quat q_WB_des = kIdentityQuat;
+  Vec3 force_W_N{};
   double yaw_rate_radps = 0.0;
   bool saturated = false;
 };

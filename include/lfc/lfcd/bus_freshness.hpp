@@ -1,5 +1,6 @@
 #pragma once
-// How the reference generator judges the CAN interface's last BusHealth report (pure logic).
+// How the reference generator judges the CAN interface's last BusHealth report, and the two
+// rules (ahrs_fresh, fc_usable) that the CAN thread applies with the same functions (pure logic).
 //
 // The report is computed at the CAN cycle's start (BusHealth::stamp_ns) and read later by the
 // reference generator on its own cycle, so its age is the CAN thread's cycle time plus however
@@ -27,6 +28,19 @@ namespace lfc::lfcd {
 
 inline constexpr std::int64_t kBusReportStale_ns = 500'000'000;
 
+/// The one ahrs rule, wherever it is judged (the CAN thread at its cycle, the reference
+/// generator at its own): the last ahrs.Solution, received at stamp_ns (0: none yet), is fresh at
+/// now_ns while it is no older than timeout_ms. RT-safe.
+[[nodiscard]] inline bool ahrs_fresh(std::int64_t stamp_ns, std::int64_t now_ns, double timeout_ms) noexcept {
+  return stamp_ns > 0 && now_ns - stamp_ns <= static_cast<std::int64_t>(timeout_ms * 1e6);
+}
+
+/// The one flight-controller rule: its node may be relied on while its NodeStatus is within
+/// node_offline_ms (node_online) and its health is below critical. RT-safe.
+[[nodiscard]] inline bool fc_usable(bool node_online, std::uint8_t health) noexcept {
+  return node_online && health < dronecan::NodeStatus::kHealthCritical;
+}
+
 /// What the state machine may believe about the bus at now_ns.
 struct BusView {
   bool attitude_online = false;
@@ -45,9 +59,8 @@ struct BusView {
   if (b.ahrs_stamp_ns > 0) v.ahrs_age_ns = std::max<std::int64_t>(0, now_ns - b.ahrs_stamp_ns);
   const bool report_fresh = b.stamp_ns > 0 && now_ns - b.stamp_ns < stale_ns;
   if (!report_fresh) return v;
-  const bool ahrs_fresh = b.ahrs_stamp_ns > 0 && now_ns - b.ahrs_stamp_ns <= ahrs_timeout_ns;
-  v.attitude_online = b.attitude_online && ahrs_fresh;
-  v.fc_node_online = b.fc_node_online && b.fc_health < dronecan::NodeStatus::kHealthCritical;
+  v.attitude_online = b.attitude_online && ahrs_fresh(b.ahrs_stamp_ns, now_ns, ahrs_timeout_ms);
+  v.fc_node_online = fc_usable(b.fc_node_online, b.fc_health);
   v.escs_online = b.escs_online;
   v.escs_healthy = b.escs_healthy;
   return v;

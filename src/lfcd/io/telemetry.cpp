@@ -152,22 +152,22 @@ void Telemetry::loop() {
     if (src_.mocap.read(m) > 0) {
       dds::StateOut s;
       s.stamp_ns = m.valid_at_ns;
-      s.pos_W_m = eig(m.pos_W_m);
-      s.vel_W_mps = eig(m.vel_W_mps);
-      s.q_WB = eigq(m.q_WB);
+      s.pos_W_m = m.pos_W_m;
+      s.vel_W_mps = m.vel_W_mps;
+      s.q_WB = m.q_WB;
       pub_.publish(s);
     }
     ReferenceState r;
     if (src_.reference.read(r) > 0) {
       dds::ReferenceOut o;
       o.stamp_ns = r.stamp_ns;
-      o.pos_W_m = eig(r.pos_W_m);
-      o.vel_W_mps = eig(r.vel_W_mps);
-      o.acc_W_mps2 = eig(r.acc_W_mps2);
+      o.pos_W_m = r.pos_W_m;
+      o.vel_W_mps = r.vel_W_mps;
+      o.acc_W_mps2 = r.acc_W_mps2;
       o.yaw_rad = r.yaw_rad;
-      o.ideal_pos_W_m = eig(r.ideal_pos_W_m);
-      o.ideal_vel_W_mps = eig(r.ideal_vel_W_mps);
-      o.obstacle_vel_W_mps = eig(r.obstacle_vel_W_mps);
+      o.ideal_pos_W_m = r.ideal_pos_W_m;
+      o.ideal_vel_W_mps = r.ideal_vel_W_mps;
+      o.obstacle_vel_W_mps = r.obstacle_vel_W_mps;
       o.obstacles_in_zone = r.obstacles_in_zone;
       pub_.publish(o);
       if (r.overrun_events != overrun_events_logged_ && now >= next_overrun_log) {  // at most 1/s
@@ -188,8 +188,8 @@ void Telemetry::loop() {
       dds::SetpointOut sp;
       sp.stamp_ns = c.stamp_ns;
       sp.thrust_N = c.thrust_N;
-      sp.q_WB_des = eigq(c.q_WB_des);
-      sp.force_W_N = eig(c.force_W_N);
+      sp.q_WB_des = c.q_WB_des;
+      sp.force_W_N = c.force_W_N;
       sp.saturated = c.saturated;
       pub_.publish(sp);
     }

@@ -1,5 +1,7 @@
 #include "bus_health_stage.hpp"
 
+#include "lfc/lfcd/bus_freshness.hpp"
+
 #include <algorithm>
 
 namespace lfc::lfcd {
@@ -12,13 +14,13 @@ const BusHealth& BusHealthStage::step(const BusReadings& in, std::int64_t now_ns
   const std::int64_t ahrs_ns = in.ahrs_stamp_ns;
   h.ahrs_age_ns = ahrs_ns > 0 ? now_ns - ahrs_ns : -1;
   h.ahrs_stamp_ns = ahrs_ns;
-  const bool ahrs_fresh = ahrs_ns > 0 && static_cast<double>(now_ns - ahrs_ns) <= cfg_.can.ahrs_timeout_ms * 1e6;
+  const bool fresh = ahrs_fresh(ahrs_ns, now_ns, cfg_.can.ahrs_timeout_ms);
   const auto& fc = in.nodes.entry(cfg_.can.fc_node_id);
   h.fc_node_online = fc.seen && static_cast<double>(now_ns - fc.last_ns) <= cfg_.can.node_offline_ms * 1e6;
   h.fc_health = fc.status.health;
   h.attitude_online = cfg_.output_mode == OutputMode::kAttitude
-                          ? ahrs_fresh && h.fc_node_online && fc.status.health < dronecan::NodeStatus::kHealthCritical
-                          : ahrs_fresh;
+                          ? fresh && fc_usable(h.fc_node_online, fc.status.health)
+                          : fresh;
   const std::size_t n = std::min(cfg_.can.esc_node_ids.size(), kMaxEscs);
   h.esc_count = static_cast<std::uint8_t>(n);
   bool all_online = n > 0;

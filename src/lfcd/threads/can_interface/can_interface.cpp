@@ -1,6 +1,7 @@
 #include "can_interface.hpp"
 
 #include "lfc/common/clock.hpp"
+#include "lfc/lfcd/bus_freshness.hpp"
 
 namespace lfc::lfcd {
 
@@ -44,7 +45,7 @@ void CanInterface::cycle(rt::CycleContext& ctx) noexcept {
   const bool have = commands_.read(c) > 0;
   if (have) in.command = &c;
   const std::int64_t ahrs_ns = node_.ahrs_stamp_ns();
-  if (ahrs_ns > 0 && static_cast<double>(now - ahrs_ns) <= cfg_.can.ahrs_timeout_ms * 1e6) in.ahrs = &node_.ahrs();
+  if (ahrs_fresh(ahrs_ns, now, cfg_.can.ahrs_timeout_ms)) in.ahrs = &node_.ahrs();
   const OutputDecision& d = output_.step(in, now);
   if (d.attitude_source == AttitudeSource::kMocap) mocap_attitude_cycles_.fetch_add(1, std::memory_order_relaxed);
   const bool sent = send(d);

@@ -27,13 +27,12 @@ void ReferenceGenerator::cycle(rt::CycleContext& ctx) noexcept {
   }
   in.commands = std::span<const command::CommandRequest>(commands_.data(), n);
 
-  const ReferenceOutputs out = stage_.step(in, ctx.woke_ns);
+  ReferenceOutputs out = stage_.step(in, ctx.woke_ns);
   for (const CommandAnswer& a : out.answers) buf_.answers.try_push(a);  // a full queue drops (and counts) an ack
   for (const flight::Transition& t : out.transitions) buf_.transitions.try_push(t);
   if (out.metrics != nullptr) buf_.metrics.write(*out.metrics);
-  ReferenceState ref = out.reference;
-  ref.generated_ns = mono_now_ns();
-  buf_.out.write(ref);  // wakes the position loop
+  out.reference.generated_ns = mono_now_ns();
+  buf_.out.write(out.reference);  // wakes the position loop
   if (in.mocap != nullptr) ctx.input_stamp_ns = mocap_.receive_ns;
 }
 

@@ -52,9 +52,10 @@ struct ReferenceInputs {
   std::span<const command::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
 };
 
-/// What one step produced. The references stay valid until the next step.
+/// What one step produced: the reference by value, the spans and the metrics pointer valid
+/// until the next step.
 struct ReferenceOutputs {
-  const ReferenceState& reference;   ///< generated_ns is left for the shell to stamp
+  ReferenceState reference;          ///< generated_ns is left for the shell to stamp
   std::span<const CommandAnswer> answers;  ///< one per command, in order
   std::span<const flight::Transition> transitions;  ///< this step's, oldest first (commands, then failsafes)
   const MissionMetrics* metrics;           ///< updated this step (MISSION), or null
