@@ -20,7 +20,15 @@ function(lfc_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   lfc_target_warnings(${name})
   # Tests find their own inputs in the checkout; the programs never do (config::data_dir()).
-  target_compile_definitions(${name} PRIVATE LFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The path lives in one generated object (tests/source_dir.hpp declares it): as a -D on every
+  # test file it would make each of them miss the compiler cache in another checkout.
+  if(NOT TARGET lfc_test_source_dir)
+    file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/lfc_test_source_dir.cpp
+         CONTENT "extern \"C\" const char lfc_test_source_dir[] = \"${PROJECT_SOURCE_DIR}\";\n")
+    add_library(lfc_test_source_dir OBJECT ${PROJECT_BINARY_DIR}/lfc_test_source_dir.cpp)
+  endif()
+  target_link_libraries(${name} PRIVATE lfc_test_source_dir)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "../model/error_of.hpp"
+#include "source_dir.hpp"
 
 #include <cmath>
 #include <functional>

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "../model/error_of.hpp"
+#include "source_dir.hpp"
 
 #include <atomic>
 #include <cmath>

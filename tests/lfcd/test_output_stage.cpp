@@ -4,6 +4,7 @@
 #include "lfc/lfcd/daemon_config.hpp"
 
 #include "lfc/can/dronecan/frames.hpp"
+#include "source_dir.hpp"
 
 #include <gtest/gtest.h>
 

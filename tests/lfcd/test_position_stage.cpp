@@ -2,6 +2,7 @@
 #include "threads/position_loop/position_stage.hpp"
 
 #include "lfc/lfcd/daemon_config.hpp"
+#include "source_dir.hpp"
 
 #include <gtest/gtest.h>
 

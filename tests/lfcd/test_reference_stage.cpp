@@ -2,6 +2,7 @@
 #include "threads/reference_generator/reference_stage.hpp"
 
 #include "lfc/lfcd/daemon_config.hpp"
+#include "source_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -15,6 +15,7 @@
 #include "lfc/can/udp_multicast_bus.hpp"
 #include "lfc/common/clock.hpp"
 #include "lfc/sim/config.hpp"
+#include "source_dir.hpp"
 
 namespace lfc::sim {
 namespace {

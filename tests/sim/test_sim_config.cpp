@@ -1,5 +1,6 @@
 // lfc-sim configuration and fault commands: every bad input names what, where and why.
 #include "lfc/sim/config.hpp"
+#include "source_dir.hpp"
 
 #include <gtest/gtest.h>
 
