@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -19,6 +20,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace lfc::config {
@@ -57,6 +59,9 @@ class KeyError : public std::invalid_argument {
   std::string reason_;
 };
 
+/// Whether loading needs a key of a table to be present.
+enum class Presence { kOptional, kRequired };
+
 /// One number key of configuration struct T: its name in YAML (and in errors), the member it
 /// fills and its range. A struct's table of these is the one place its ranges are written:
 /// loading (read_numbers) and validate() (check_numbers) both use it.
@@ -65,7 +70,43 @@ struct NumberKey {
   const char* key;
   double T::*field;
   Range range;
+  Presence presence = Presence::kOptional;  // kRequired: a file without the key is refused
 };
+
+/// One integer key of T, whatever the member's integer type (make it with integer_key<&T::m>).
+/// The range is of the key's value, in the key's unit; the member holds round(value * scale), e.g.
+/// period_us fills period_ns with scale 1000. With scale 1 the value must be an integer.
+template <typename T>
+struct IntegerKey {
+  const char* key;
+  std::int64_t (*get)(const T&);
+  void (*set)(T&, std::int64_t);
+  Range range;
+  double scale = 1.0;
+  Presence presence = Presence::kOptional;
+
+  /// The key's value that member value `v` stands for.
+  [[nodiscard]] double value_of(std::int64_t v) const noexcept { return static_cast<double>(v) / scale; }
+};
+
+namespace detail {
+template <typename M>
+struct MemberOf;
+template <typename C, typename F>
+struct MemberOf<F C::*> {
+  using Class = C;
+  using Field = F;
+};
+}  // namespace detail
+
+/// The IntegerKey of member `Member`, e.g. integer_key<&ThreadConfig::stack_kib>("stack_kib", Range{64, 65536}).
+template <auto Member, typename T = typename detail::MemberOf<decltype(Member)>::Class>
+IntegerKey<T> integer_key(const char* key, Range range, double scale = 1.0, Presence presence = Presence::kOptional) {
+  using F = typename detail::MemberOf<decltype(Member)>::Field;
+  static_assert(std::is_integral_v<F>, "integer_key needs an integer member; use NumberKey for a double");
+  return {key, [](const T& c) { return static_cast<std::int64_t>(c.*Member); },
+          [](T& c, std::int64_t v) { c.*Member = static_cast<F>(v); }, range, scale, presence};
+}
 
 /// A mapping in a YAML document, with the file and key path it came from.
 class Section {
@@ -133,16 +174,39 @@ class Section {
   std::shared_ptr<std::set<std::string>> used_;
 };
 
-/// Reads every key of `table` that `s` has into `c` (the others keep c's value), each checked
-/// against its range. Not RT-safe.
-template <typename T, std::size_t N>
-void read_numbers(const Section& s, T& c, const std::array<NumberKey<T>, N>& table) {
-  for (const NumberKey<T>& k : table) c.*k.field = s.number(k.key, c.*k.field, k.range);
+/// Reads one key of a table into `c`, checked against its range; an optional key that `s` lacks
+/// leaves c's value. Not RT-safe.
+template <typename T>
+void read_key(const Section& s, T& c, const NumberKey<T>& k) {
+  c.*k.field = k.presence == Presence::kRequired ? s.number(k.key, k.range) : s.number(k.key, c.*k.field, k.range);
+}
+template <typename T>
+void read_key(const Section& s, T& c, const IntegerKey<T>& k) {
+  if (!s.has(k.key) && k.presence == Presence::kOptional) return;
+  k.set(c, k.scale == 1.0 ? s.integer(k.key, k.range)
+                          : static_cast<std::int64_t>(std::llround(s.number(k.key, k.range) * k.scale)));
+}
+
+/// Reads every key of `table` (NumberKeys or IntegerKeys of T) with read_key. Not RT-safe.
+template <typename Table, typename T>
+void read_numbers(const Section& s, T& c, const Table& table) {
+  for (const auto& k : table) read_key(s, c, k);
+}
+
+/// The row of `table` named `key`, or nullptr.
+template <typename Key, std::size_t N>
+const Key* find_key(const std::array<Key, N>& table, const std::string& key) {
+  for (const Key& k : table) {
+    if (key == k.key) return &k;
+  }
+  return nullptr;
 }
 
 /// Throws KeyError for the first member of `c` outside its range in `table`. Not RT-safe.
 template <typename T, std::size_t N>
 void check_numbers(const T& c, const std::array<NumberKey<T>, N>& table);
+template <typename T, std::size_t N>
+void check_numbers(const T& c, const std::array<IntegerKey<T>, N>& table);
 
 /// Runs `validate` (a validate() that throws KeyError); a KeyError becomes the ConfigError at
 /// that key's line in `s`. Not RT-safe.
@@ -158,12 +222,20 @@ void validate_keys(const Section& s, F&& validate) {
 /// "1.5", "5000", "1e-06": how numbers appear in configuration errors.
 std::string format_number(double v);
 
+namespace detail {
+inline void check_number(const char* key, double v, const Range& range) {
+  if (!range.contains(v)) throw KeyError(key, format_number(v) + " is out of range " + range.text());
+}
+}  // namespace detail
+
 template <typename T, std::size_t N>
 void check_numbers(const T& c, const std::array<NumberKey<T>, N>& table) {
-  for (const NumberKey<T>& k : table) {
-    const double v = c.*k.field;
-    if (!k.range.contains(v)) throw KeyError(k.key, format_number(v) + " is out of range " + k.range.text());
-  }
+  for (const NumberKey<T>& k : table) detail::check_number(k.key, c.*k.field, k.range);
+}
+
+template <typename T, std::size_t N>
+void check_numbers(const T& c, const std::array<IntegerKey<T>, N>& table) {
+  for (const IntegerKey<T>& k : table) detail::check_number(k.key, k.value_of(k.get(c)), k.range);
 }
 
 /// The folder of lfc's installed data (gains, vehicles, scenarios, sim-scenarios, qos, the plot

@@ -23,6 +23,15 @@ class Checker {
   void range(const std::string& key, double v, double lo, double hi) const;
   /// Each coefficient in [lo, hi]; the reason names the axis: "kp: z = -1 is out of range [0, 9]".
   void range(const std::string& key, const Eigen::Vector3d& v, double lo, double hi) const;
+  /// Each key of `table` (a config::NumberKey or IntegerKey table of T) in its range.
+  template <typename T, typename Table>
+  void numbers(const T& c, const Table& table) const {
+    try {
+      config::check_numbers(c, table);
+    } catch (const config::KeyError& e) {
+      fail(e.key(), e.reason());
+    }
+  }
   /// Throws with `reason` when `ok` is false.
   void require(bool ok, const std::string& key, const std::string& reason) const;
 
