@@ -132,21 +132,43 @@ bool lock_process_memory() {
 // ---------------------------------------------------------------------------------------------
 // ThreadConfig
 
+const std::array<config::IntegerKey<ThreadConfig>, 9>& ThreadConfig::integer_keys() {
+  using config::integer_key;
+  using config::Presence;
+  using config::Range;
+  constexpr double kNsPerUs = 1000.0;
+  static const std::array<config::IntegerKey<ThreadConfig>, 9> keys{{
+      integer_key<&ThreadConfig::priority>("priority", Range{0, 99}),
+      integer_key<&ThreadConfig::period_ns>("period_us", Range{1, 10'000'000}, kNsPerUs, Presence::kRequired),
+      integer_key<&ThreadConfig::deadline_ns>("deadline_us", Range{0, 10'000'000}, kNsPerUs),
+      integer_key<&ThreadConfig::event_timeout_ns>("event_timeout_us", Range{0, 60'000'000}, kNsPerUs),
+      integer_key<&ThreadConfig::stack_kib>("stack_kib", Range{64, 65536}),
+      integer_key<&ThreadConfig::prefault_kib>("prefault_kib", Range{0, 65536}),
+      integer_key<&ThreadConfig::miss_fault_after>("miss_fault_after", Range{1, 1'000'000}),
+      integer_key<&ThreadConfig::miss_clear_after>("miss_clear_after", Range{1, 1'000'000}),
+      integer_key<&ThreadConfig::input_max_age_ns>("input_max_age_us", Range{0, 60'000'000}, kNsPerUs),
+  }};
+  return keys;
+}
+
 void ThreadConfig::validate() const {
   const auto bad = [this](const std::string& field, const std::string& value, const std::string& allowed) {
     throw std::invalid_argument("rt thread '" + name + "': " + field + " = " + value + " is invalid (" + allowed +
                                 ")");
   };
   if (name.empty() || name.size() > 15) bad("name", "'" + name + "'", "1 to 15 characters");
-  if (priority < 0 || priority > 99) bad("priority", std::to_string(priority), "0 (SCHED_OTHER) or 1..99");
+  try {
+    config::check_numbers(*this, integer_keys());
+  } catch (const config::KeyError& e) {
+    throw std::invalid_argument("rt thread '" + name + "': " + e.what());
+  }
   for (const int c : cpus) {
     if (c < 0 || c >= CPU_SETSIZE) bad("cpus", std::to_string(c), "0.." + std::to_string(CPU_SETSIZE - 1));
   }
-  if (period_ns <= 0) bad("period_ns", std::to_string(period_ns), "must be > 0");
-  if (deadline_ns < 0 || deadline_ns > period_ns)
-    bad("deadline_ns", std::to_string(deadline_ns), "(0, period_ns], or 0 for = period");
-  if (event_timeout_ns < 0) bad("event_timeout_ns", std::to_string(event_timeout_ns), "must be >= 0");
-  if (stack_kib < 64) bad("stack_kib", std::to_string(stack_kib), "must be >= 64");
+  // The rules between keys.
+  if (deadline_ns > period_ns) {
+    bad("deadline_us", config::format_number(static_cast<double>(deadline_ns) / 1000.0), "must not exceed period_us");
+  }
   if (prefault_kib + 64 > stack_kib)
     bad("prefault_kib", std::to_string(prefault_kib), "must be <= stack_kib - 64 = " + std::to_string(stack_kib - 64));
   monitor_config().validate();
@@ -166,12 +188,10 @@ MonitorConfig ThreadConfig::monitor_config() const {
 
 ThreadConfig ThreadConfig::from_section(const config::Section& s) {
   using config::Range;
-  const auto us_to_ns = [](double us) { return static_cast<std::int64_t>(std::llround(us * 1000.0)); };
   ThreadConfig c;
   c.name = s.text("name");
   if (c.name.empty() || c.name.size() > 15)
     throw s.error("name", "'" + c.name + "' must be 1 to 15 characters (the kernel's thread-name limit)");
-  c.priority = static_cast<int>(s.integer("priority", 0, Range{0, 99}));
   if (s.has("cpus")) {
     for (const double cpu : s.number_list("cpus", 0, Range{0, CPU_SETSIZE - 1})) {
       if (cpu != std::floor(cpu)) throw s.error("cpus", "CPU numbers must be integers");
@@ -179,17 +199,10 @@ ThreadConfig ThreadConfig::from_section(const config::Section& s) {
     }
   }
   c.mode = s.choice("mode", "periodic", {"periodic", "event"}) == "event" ? RunMode::kEvent : RunMode::kPeriodic;
-  c.period_ns = us_to_ns(s.number("period_us", Range{1, 10'000'000}));
-  c.deadline_ns = us_to_ns(s.number("deadline_us", 0, Range{0, 10'000'000}));
-  if (c.deadline_ns > c.period_ns) throw s.error("deadline_us", "must not exceed period_us");
-  c.event_timeout_ns = us_to_ns(s.number("event_timeout_us", 0, Range{0, 60'000'000}));
-  c.stack_kib = static_cast<std::size_t>(s.integer("stack_kib", 512, Range{64, 65536}));
-  c.prefault_kib = static_cast<std::size_t>(s.integer("prefault_kib", 256, Range{0, 65536}));
-  if (c.prefault_kib + 64 > c.stack_kib) throw s.error("prefault_kib", "must be at most stack_kib - 64");
   c.lock_memory = s.boolean("lock_memory", true);
-  c.miss_fault_after = static_cast<std::uint32_t>(s.integer("miss_fault_after", 3, Range{1, 1'000'000}));
-  c.miss_clear_after = static_cast<std::uint32_t>(s.integer("miss_clear_after", 10, Range{1, 1'000'000}));
-  c.input_max_age_ns = us_to_ns(s.number("input_max_age_us", 0, Range{0, 60'000'000}));
+  config::read_numbers(s, c, integer_keys());
+  if (c.deadline_ns > c.period_ns) throw s.error("deadline_us", "must not exceed period_us");
+  if (c.prefault_kib + 64 > c.stack_kib) throw s.error("prefault_kib", "must be at most stack_kib - 64");
   s.finish();
   c.validate();
   return c;

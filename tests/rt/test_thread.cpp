@@ -18,6 +18,7 @@
 #include "lfc/common/config.hpp"
 #include "lfc/rt/latest_value.hpp"
 #include "lfc/rt/thread.hpp"
+#include "../common/key_table.hpp"
 #include "stress_scale.hpp"
 
 using lfc::config::ConfigError;
@@ -108,6 +109,25 @@ TEST(ThreadConfig, BadValuesNameFileLineKeyAndReason) {
   EXPECT_EQ(config_error("name: pos\nperiod_us: 1000\nstack_kib: 128\nprefault_kib: 100\n"),
             "t.yaml:4: prefault_kib: must be at most stack_kib - 64");
   EXPECT_EQ(config_error("name: pos\n"), "t.yaml:1: period_us: required key is missing");
+}
+
+// One (key, range) table for loading and validate(): a value past each key's range is refused by
+// both, naming the key in its unit (period_us, not period_ns) and the table's range.
+TEST(ThreadConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  lfc::test::expect_loading_refuses_each_key(ThreadConfig::integer_keys(), [](const std::string& key, const std::string& v) {
+    const std::string period = key == "period_us" ? "" : "period_us: 1000\n";
+    (void)ThreadConfig::from_section(Section::load_string("name: pos\n" + period + key + ": " + v + "\n", "t.yaml"));
+  });
+  lfc::test::expect_validation_refuses_each_key(
+      ThreadConfig::integer_keys(), periodic("pos", kMs), [](const ThreadConfig& c) { c.validate(); },
+      "rt thread 'pos': ");
+}
+
+TEST(ThreadConfig, ValidateNamesTheKeyOfARuleBetweenKeys) {
+  ThreadConfig c = periodic("pos", kMs);
+  c.deadline_ns = 2 * kMs;
+  EXPECT_EQ(lfc::test::what_of([&] { c.validate(); }),
+            "rt thread 'pos': deadline_us = 2000 is invalid (must not exceed period_us)");
 }
 
 TEST(RtThread, EventModeWithoutEventIsRejected) {

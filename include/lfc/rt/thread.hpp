@@ -26,6 +26,7 @@
 // warning per kind per process names the capability or limit (spdlog default logger, from the
 // thread calling start()). rt_privilege_report() tells what was applied.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -68,7 +69,11 @@ struct ThreadConfig {
   /// validate(); throws lfc::config::ConfigError "file:line: key: reason". Not RT-safe.
   static ThreadConfig from_section(const config::Section& s);
 
-  /// Throws std::invalid_argument naming the field, value and allowed range. Not RT-safe.
+  /// The one (key, range) table of the number keys, read by from_section and checked by
+  /// validate(); the *_us keys fill the *_ns members.
+  static const std::array<config::IntegerKey<ThreadConfig>, 9>& integer_keys();
+
+  /// Throws std::invalid_argument naming the key, value and allowed range. Not RT-safe.
   void validate() const;
   /// The monitor configuration this thread's ThreadMonitor uses.
   [[nodiscard]] MonitorConfig monitor_config() const;
