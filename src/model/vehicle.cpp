@@ -8,16 +8,13 @@ namespace lfc::model {
 namespace {
 
 void check_all(const VehicleParams& v, const Checker& c) {
-  c.range("mass_kg", v.mass_kg, 0.01, 50.0);
+  c.numbers(v, VehicleParams::number_keys());
   c.range("inertia_kgm2", v.inertia_kgm2, 1e-7, 10.0);
-  c.range("arm_length_m", v.arm_length_m, 0.01, 2.0);
-  c.range("body_radius_m", v.body_radius_m, v.arm_length_m, 3.0);
-  c.range("thrust_coeff_N_per_radps2", v.thrust_coeff_N_per_radps2, 1e-12, 1.0);
-  c.range("drag_coeff_Nm_per_radps2", v.drag_coeff_Nm_per_radps2, 0.0, 1.0);
-  c.range("motor_time_constant_s", v.motor_time_constant_s, 1e-4, 1.0);
-  c.range("motor_max_speed_radps", v.motor_max_speed_radps, 1.0, 1e5);
-  c.range("motor_min_speed_radps", v.motor_min_speed_radps, 0.0, 0.5 * v.motor_max_speed_radps);
-  c.range("linear_drag_N_per_mps", v.linear_drag_N_per_mps, 0.0, 100.0);
+  // The rules between keys.
+  c.require(v.body_radius_m >= v.arm_length_m, "body_radius_m",
+            "must be at least arm_length_m (" + config::format_number(v.arm_length_m) + ")");
+  c.require(v.motor_min_speed_radps <= 0.5 * v.motor_max_speed_radps, "motor_min_speed_radps",
+            "must be at most half motor_max_speed_radps (" + config::format_number(v.motor_max_speed_radps) + ")");
   const double max_total = 4.0 * v.thrust_coeff_N_per_radps2 * v.motor_max_speed_radps * v.motor_max_speed_radps;
   c.require(max_total > 1.2 * v.hover_thrust_N(), "motor_max_speed_radps",
             "the four motors give " + std::to_string(max_total) + " N at full speed, less than 1.2 x the weight");
@@ -25,19 +22,29 @@ void check_all(const VehicleParams& v, const Checker& c) {
 
 }  // namespace
 
+const std::array<config::NumberKey<VehicleParams>, 9>& VehicleParams::number_keys() {
+  using config::Range;
+  constexpr auto kRequired = config::Presence::kRequired;
+  using K = config::NumberKey<VehicleParams>;
+  static const std::array<K, 9> keys{{
+      {"mass_kg", &VehicleParams::mass_kg, Range{0.01, 50.0}, kRequired},
+      {"arm_length_m", &VehicleParams::arm_length_m, Range{0.01, 2.0}, kRequired},
+      {"body_radius_m", &VehicleParams::body_radius_m, Range{0.01, 3.0}, kRequired},
+      {"thrust_coeff_N_per_radps2", &VehicleParams::thrust_coeff_N_per_radps2, Range{1e-12, 1.0}, kRequired},
+      {"drag_coeff_Nm_per_radps2", &VehicleParams::drag_coeff_Nm_per_radps2, Range{0.0, 1.0}, kRequired},
+      {"motor_time_constant_s", &VehicleParams::motor_time_constant_s, Range{1e-4, 1.0}, kRequired},
+      {"motor_min_speed_radps", &VehicleParams::motor_min_speed_radps, Range{0.0, 5e4}, kRequired},
+      {"motor_max_speed_radps", &VehicleParams::motor_max_speed_radps, Range{1.0, 1e5}, kRequired},
+      {"linear_drag_N_per_mps", &VehicleParams::linear_drag_N_per_mps, Range{0.0, 100.0}},
+  }};
+  return keys;
+}
+
 VehicleParams VehicleParams::from_section(const config::Section& s) {
   VehicleParams v;
   v.name = s.text("name");
-  v.mass_kg = s.number("mass_kg");
+  config::read_numbers(s, v, number_keys());
   v.inertia_kgm2 = read_vector3(s, "inertia_kgm2");
-  v.arm_length_m = s.number("arm_length_m");
-  v.body_radius_m = s.number("body_radius_m");
-  v.thrust_coeff_N_per_radps2 = s.number("thrust_coeff_N_per_radps2");
-  v.drag_coeff_Nm_per_radps2 = s.number("drag_coeff_Nm_per_radps2");
-  v.motor_time_constant_s = s.number("motor_time_constant_s");
-  v.motor_min_speed_radps = s.number("motor_min_speed_radps");
-  v.motor_max_speed_radps = s.number("motor_max_speed_radps");
-  v.linear_drag_N_per_mps = s.number("linear_drag_N_per_mps", 0.0, {});
   (void)s.choice("frame", {"x"});
   check_all(v, Checker(s));
   s.finish();

@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
 #include "error_of.hpp"
 
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
+#include <string>
 
 namespace {
 
@@ -50,6 +53,67 @@ TEST(Vehicle, InertiaAxisIsNamed) {
   VehicleParams v = ardrone();
   v.inertia_kgm2.z() = 0.0;
   EXPECT_EQ(error_of([&] { v.validate(); }), "vehicle ardrone2: inertia_kgm2: z = 0 is out of range [1e-07, 10]");
+}
+
+// Every number key of a vehicle file, each value its own (none is a default).
+const lfc::test::KeyValues kVehicleNumbers = {
+    {"mass_kg", 0.5},          {"arm_length_m", 0.15},         {"body_radius_m", 0.25},
+    {"thrust_coeff_N_per_radps2", 2e-6}, {"drag_coeff_Nm_per_radps2", 3e-8}, {"motor_time_constant_s", 0.03},
+    {"motor_min_speed_radps", 100},      {"motor_max_speed_radps", 2000},   {"linear_drag_N_per_mps", 0.07}};
+
+// Every key of a vehicle file, as text.
+std::map<std::string, std::string> every_vehicle_key() {
+  std::map<std::string, std::string> keys = {{"name", "v"}, {"frame", "x"}, {"inertia_kgm2", "[1e-3, 2e-3, 3e-3]"}};
+  for (const auto& [k, v] : kVehicleNumbers) keys[k] = lfc::config::format_number(v);
+  return keys;
+}
+const std::map<std::string, std::string> kEveryVehicleKey = every_vehicle_key();
+
+VehicleParams load_vehicle(const std::map<std::string, std::string>& keys) {
+  std::string yaml;
+  for (const auto& [k, v] : keys) yaml += k + ": " + v + "\n";
+  return VehicleParams::from_section(lfc::config::Section::load_string(yaml, "v.yaml"));
+}
+
+TEST(Vehicle, EveryKeyIsReadIntoItsMember) {
+  const VehicleParams v = load_vehicle(kEveryVehicleKey);
+  EXPECT_EQ(v.name, "v");
+  EXPECT_EQ(v.inertia_kgm2, Eigen::Vector3d(1e-3, 2e-3, 3e-3));
+  lfc::test::expect_members(v, VehicleParams::number_keys(), kVehicleNumbers);
+}
+
+TEST(Vehicle, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  lfc::test::expect_loading_refuses_each_key(VehicleParams::number_keys(), [](const std::string& key, const std::string& v) {
+    auto keys = kEveryVehicleKey;
+    keys[key] = v;
+    (void)load_vehicle(keys);
+  });
+  lfc::test::expect_validation_refuses_each_key(
+      VehicleParams::number_keys(), load_vehicle(kEveryVehicleKey), [](const VehicleParams& v) { v.validate(); },
+      "vehicle v: ");
+}
+
+TEST(Vehicle, EveryTableKeyButTheDragIsRequired) {
+  for (const auto& k : VehicleParams::number_keys()) {
+    auto keys = kEveryVehicleKey;
+    keys.erase(k.key);
+    const std::string e = error_of([&] { (void)load_vehicle(keys); });
+    if (std::string(k.key) == "linear_drag_N_per_mps") {
+      EXPECT_EQ(e, "(no error)");
+    } else {
+      EXPECT_EQ(e, std::string("v.yaml:1: ") + k.key + ": required key is missing");
+    }
+  }
+}
+
+TEST(Vehicle, RulesBetweenKeysNameTheKey) {
+  auto keys = kEveryVehicleKey;
+  keys["body_radius_m"] = "0.1";
+  EXPECT_EQ(error_of([&] { (void)load_vehicle(keys); }), "v.yaml:2: body_radius_m: must be at least arm_length_m (0.15)");
+  keys = kEveryVehicleKey;
+  keys["motor_min_speed_radps"] = "1500";
+  EXPECT_EQ(error_of([&] { (void)load_vehicle(keys); }),
+            "v.yaml:9: motor_min_speed_radps: must be at most half motor_max_speed_radps (2000)");
 }
 
 TEST(Quadrotor, HoverThrustEqualsWeightAndHolds) {

@@ -39,6 +39,9 @@ struct VehicleParams {
   double motor_max_speed_radps = 0.0;
   double linear_drag_N_per_mps = 0.0;  ///< isotropic translational air drag, force = -k v
 
+  /// The one (key, range) table of the number keys (all required but linear_drag_N_per_mps),
+  /// read by from_section and checked by validate().
+  static const std::array<config::NumberKey<VehicleParams>, 9>& number_keys();
   /// Reads and validates a vehicle mapping; throws ConfigError naming file, key and range.
   static VehicleParams from_section(const config::Section& s);
   /// Loads config/vehicles/<name>.yaml, or a path. Throws ConfigError.
