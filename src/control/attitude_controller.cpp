@@ -5,6 +5,13 @@
 
 namespace lfc::control {
 
+const std::array<config::NumberKey<AttitudeConfig>, 1>& AttitudeConfig::number_keys() {
+  static const std::array<config::NumberKey<AttitudeConfig>, 1> keys{{
+      {"rate_d_cutoff_hz", &AttitudeConfig::rate_d_cutoff_hz, config::Range{1.0, 1000.0}},
+  }};
+  return keys;
+}
+
 AttitudeConfig AttitudeConfig::from_section(const config::Section& s) {
   AttitudeConfig c;
   const config::Section att = s.section("attitude");
@@ -14,7 +21,7 @@ AttitudeConfig AttitudeConfig::from_section(const config::Section& s) {
   c.rate = PidConfig::from_section(rate, 1e3, 1e5);
   rate.finish();
   c.max_rate_radps = read_vector3(s, "max_rate_radps", c.max_rate_radps);
-  c.rate_d_cutoff_hz = s.number("rate_d_cutoff_hz", c.rate_d_cutoff_hz, {});
+  config::read_numbers(s, c, number_keys());
   c.validate(Checker(s));
   s.finish();
   return c;
@@ -24,7 +31,7 @@ void AttitudeConfig::validate(const Checker& c) const {
   attitude.validate(c, 1e3, 1e3);
   rate.validate(c, 1e3, 1e5);
   c.range("max_rate_radps", max_rate_radps, 0.1, 50.0);
-  c.range("rate_d_cutoff_hz", rate_d_cutoff_hz, 1.0, 1000.0);
+  c.numbers(*this, number_keys());
 }
 
 AttitudeController::AttitudeController(const AttitudeConfig& config, const model::VehicleParams& vehicle)

@@ -8,15 +8,23 @@
 
 namespace lfc::control {
 
+const std::array<config::NumberKey<PositionConfig>, 4>& PositionConfig::number_keys() {
+  using config::Range;
+  static const std::array<config::NumberKey<PositionConfig>, 4> keys{{
+      {"max_tilt_deg", &PositionConfig::max_tilt_deg, Range{1.0, 60.0}},
+      {"min_thrust_ratio", &PositionConfig::min_thrust_ratio, Range{0.0, 0.5}},
+      {"max_thrust_ratio", &PositionConfig::max_thrust_ratio, Range{0.1, 1.0}},
+      {"min_vertical_accel_mps2", &PositionConfig::min_vertical_accel_mps2, Range{-model::kGravity_mps2 + 0.5, 0.0}},
+  }};
+  return keys;
+}
+
 PositionConfig PositionConfig::from_section(const config::Section& s) {
   PositionConfig c;
   const config::Section pid = s.section("pid");
   c.pid = PidConfig::from_section(pid, 100.0, 100.0);
   pid.finish();
-  c.max_tilt_deg = s.number("max_tilt_deg", c.max_tilt_deg, {});
-  c.min_thrust_ratio = s.number("min_thrust_ratio", c.min_thrust_ratio, {});
-  c.max_thrust_ratio = s.number("max_thrust_ratio", c.max_thrust_ratio, {});
-  c.min_vertical_accel_mps2 = s.number("min_vertical_accel_mps2", c.min_vertical_accel_mps2, {});
+  config::read_numbers(s, c, number_keys());
   c.validate(Checker(s));
   s.finish();
   return c;
@@ -24,10 +32,9 @@ PositionConfig PositionConfig::from_section(const config::Section& s) {
 
 void PositionConfig::validate(const Checker& c) const {
   pid.validate(c, 100.0, 100.0);
-  c.range("max_tilt_deg", max_tilt_deg, 1.0, 60.0);
-  c.range("min_thrust_ratio", min_thrust_ratio, 0.0, 0.5);
-  c.range("max_thrust_ratio", max_thrust_ratio, std::max(min_thrust_ratio, 0.1), 1.0);
-  c.range("min_vertical_accel_mps2", min_vertical_accel_mps2, -model::kGravity_mps2 + 0.5, 0.0);
+  c.numbers(*this, number_keys());
+  c.require(max_thrust_ratio >= min_thrust_ratio, "max_thrust_ratio",
+            "must be at least min_thrust_ratio (" + config::format_number(min_thrust_ratio) + ")");
 }
 
 PositionController::PositionController(const PositionConfig& config, const model::VehicleParams& vehicle)

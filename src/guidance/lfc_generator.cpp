@@ -6,6 +6,35 @@
 
 namespace lfc::guidance {
 
+const std::array<config::NumberKey<LfcConfig>, 14>& LfcConfig::number_keys() {
+  using config::Range;
+  using K = config::NumberKey<LfcConfig>;
+  static const std::array<K, 14> keys{{
+      {"zone_sigmas", &LfcConfig::zone_sigmas, Range{0.5, 10.0}},
+      {"cutoff_sigmas", &LfcConfig::cutoff_sigmas, Range{2.0, 10.0}},
+      {"lateral_gain", &LfcConfig::lateral_gain, Range{0.0, 10.0}},
+      {"lateral_ramp_m", &LfcConfig::lateral_ramp_m, Range{1e-3, 10.0}},
+      {"tie_break_m", &LfcConfig::tie_break_m, Range{1e-4, 10.0}},
+      {"core_m", &LfcConfig::core_m, Range{1e-4, 1.0}},
+      {"min_relative_speed_mps", &LfcConfig::min_relative_speed_mps, Range{1e-4, 10.0}},
+      {"max_ref_speed_mps", &LfcConfig::max_ref_speed_mps, Range{0.1, 50.0}},
+      {"max_pull_mps", &LfcConfig::max_pull_mps, Range{0.05, 50.0}},
+      {"margin_m", &LfcConfig::margin_m, Range{0.0, 5.0}},
+      {"barrier_rate_ps", &LfcConfig::barrier_rate_ps, Range{0.1, 20.0}},
+      {"max_ref_accel_mps2", &LfcConfig::max_ref_accel_mps2, Range{0.1, 50.0}},
+      {"vehicle_margin_m", &LfcConfig::vehicle_margin_m, Range{0.0, 5.0}},
+      {"vehicle_zone_m", &LfcConfig::vehicle_zone_m, Range{0.01, 10.0}},
+  }};
+  return keys;
+}
+
+const std::array<config::IntegerKey<LfcConfig>, 1>& LfcConfig::integer_keys() {
+  static const std::array<config::IntegerKey<LfcConfig>, 1> keys{{
+      config::integer_key<&LfcConfig::max_obstacles>("max_obstacles", config::Range{1, 100000}),
+  }};
+  return keys;
+}
+
 LfcConfig LfcConfig::from_section(const config::Section& s) {
   LfcConfig c;
   c.k_s = read_vector3(s, "k_s", c.k_s);
@@ -14,22 +43,9 @@ LfcConfig LfcConfig::from_section(const config::Section& s) {
   c.k_p = read_vector3(s, "k_p", c.k_p);
   c.k_d = read_vector3(s, "k_d", c.k_d);
   c.field_amplitude_mps = read_vector3(s, "field_amplitude_mps", c.field_amplitude_mps);
-  c.zone_sigmas = s.number("zone_sigmas", c.zone_sigmas, {});
-  c.cutoff_sigmas = s.number("cutoff_sigmas", c.cutoff_sigmas, {});
-  c.lateral_gain = s.number("lateral_gain", c.lateral_gain, {});
-  c.lateral_ramp_m = s.number("lateral_ramp_m", c.lateral_ramp_m, {});
-  c.tie_break_m = s.number("tie_break_m", c.tie_break_m, {});
-  c.core_m = s.number("core_m", c.core_m, {});
-  c.min_relative_speed_mps = s.number("min_relative_speed_mps", c.min_relative_speed_mps, {});
-  c.max_ref_speed_mps = s.number("max_ref_speed_mps", c.max_ref_speed_mps, {});
-  c.max_pull_mps = s.number("max_pull_mps", c.max_pull_mps, {});
-  c.margin_m = s.number("margin_m", c.margin_m, {});
-  c.barrier_rate_ps = s.number("barrier_rate_ps", c.barrier_rate_ps, {});
-  c.max_ref_accel_mps2 = s.number("max_ref_accel_mps2", c.max_ref_accel_mps2, {});
-  c.max_obstacles = static_cast<std::size_t>(s.integer("max_obstacles", 1024, {1, 100000}));
   c.k_f = read_vector3(s, "k_f", c.k_f);
-  c.vehicle_margin_m = s.number("vehicle_margin_m", c.vehicle_margin_m, {});
-  c.vehicle_zone_m = s.number("vehicle_zone_m", c.vehicle_zone_m, {});
+  config::read_numbers(s, c, number_keys());
+  config::read_numbers(s, c, integer_keys());
   c.field_at = s.choice("field_at", "reference", {"reference", "vehicle"}) == "vehicle" ? FieldPoint::vehicle
                                                                                        : FieldPoint::reference;
   c.validate(Checker(s));
@@ -44,22 +60,12 @@ void LfcConfig::validate(const Checker& c) const {
   c.range("k_p", k_p, 0.0, 100.0);
   c.range("k_d", k_d, 0.0, 100.0);
   c.range("field_amplitude_mps", field_amplitude_mps, 0.0, 20.0);
-  c.range("zone_sigmas", zone_sigmas, 0.5, 10.0);
-  c.range("cutoff_sigmas", cutoff_sigmas, 2.0, 10.0);
-  c.range("lateral_gain", lateral_gain, 0.0, 10.0);
-  c.range("lateral_ramp_m", lateral_ramp_m, 1e-3, 10.0);
-  c.range("tie_break_m", tie_break_m, 1e-4, lateral_ramp_m);
-  c.range("core_m", core_m, 1e-4, 1.0);
-  c.range("min_relative_speed_mps", min_relative_speed_mps, 1e-4, 10.0);
-  c.range("max_ref_speed_mps", max_ref_speed_mps, 0.1, 50.0);
-  c.range("max_pull_mps", max_pull_mps, 0.05, 50.0);
-  c.range("margin_m", margin_m, 0.0, 5.0);
-  c.range("barrier_rate_ps", barrier_rate_ps, 0.1, 20.0);
-  c.range("max_ref_accel_mps2", max_ref_accel_mps2, 0.1, 50.0);
-  c.range("max_obstacles", static_cast<double>(max_obstacles), 1.0, 100000.0);
   c.range("k_f", k_f, 0.0, 100.0);
-  c.range("vehicle_margin_m", vehicle_margin_m, 0.0, 5.0);
-  c.range("vehicle_zone_m", vehicle_zone_m, 0.01, 10.0);
+  c.numbers(*this, number_keys());
+  c.numbers(*this, integer_keys());
+  // The rule between keys.
+  c.require(tie_break_m <= lateral_ramp_m, "tie_break_m",
+            "must be at most lateral_ramp_m (" + config::format_number(lateral_ramp_m) + ")");
 }
 
 namespace {

@@ -8,12 +8,13 @@
 namespace lfc::guidance {
 namespace {
 constexpr double kMaxCoord_m = 1000.0;
-}
+constexpr config::Range kSpeedRange_mps{1e-3, 20.0};  // speed_mps, in a file and in code alike
+}  // namespace
 
 WaypointPath::WaypointPath(std::vector<Eigen::Vector3d> points_W_m, double speed_mps) : points_(std::move(points_W_m)) {
   const Checker c("waypoints");
   c.require(points_.size() >= 2, "points", "needs at least 2 points, got " + std::to_string(points_.size()));
-  c.range("speed_mps", speed_mps, 1e-3, 20.0);
+  c.range("speed_mps", speed_mps, kSpeedRange_mps.min, kSpeedRange_mps.max);
   times_s_.push_back(0.0);
   for (std::size_t i = 1; i < points_.size(); ++i) {
     const double len = (points_[i] - points_[i - 1]).norm();
@@ -34,7 +35,7 @@ WaypointPath WaypointPath::from_section(const config::Section& s) {
     p.finish();
     pts.push_back(v);
   }
-  const double speed = s.number("speed_mps", {1e-3, 20.0});
+  const double speed = s.number("speed_mps", kSpeedRange_mps);
   if (pts.size() < 2) throw s.error("points", "needs at least 2 points, got " + std::to_string(pts.size()));
   return WaypointPath(std::move(pts), speed);
 }

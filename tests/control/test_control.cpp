@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
 #include "../model/error_of.hpp"
 
 #include <cmath>
@@ -178,6 +179,46 @@ TEST(PositionController, BadConfigNamesKeyAndRange) {
   c.pid.kp.y() = -1;
   EXPECT_EQ(error_of([&] { PositionController pc(c, vehicle()); }),
             "position_controller: kp: y = -1 is out of range [0, 100]");
+}
+
+const std::string kPid = "{kp: [1, 1, 1], ki: [0, 0, 0], kd: [1, 1, 1], out_limit: [5, 5, 5]}";
+
+PositionConfig load_position(const std::string& keys) {
+  return PositionConfig::from_section(lfc::config::Section::load_string("pid: " + kPid + "\n" + keys, "g.yaml"));
+}
+
+AttitudeConfig load_attitude(const std::string& keys) {
+  return AttitudeConfig::from_section(
+      lfc::config::Section::load_string("attitude: " + kPid + "\nrate: " + kPid + "\n" + keys, "g.yaml"));
+}
+
+TEST(PositionConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues want = {
+      {"max_tilt_deg", 25}, {"min_thrust_ratio", 0.1}, {"max_thrust_ratio", 0.8}, {"min_vertical_accel_mps2", -3}};
+  lfc::test::expect_members(load_position(lfc::test::yaml_lines(want)), PositionConfig::number_keys(), want);
+}
+
+TEST(PositionConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  lfc::test::expect_loading_refuses_each_key(PositionConfig::number_keys(),
+                                             [](const std::string& k, const std::string& v) { (void)load_position(k + ": " + v); });
+  lfc::test::expect_validation_refuses_each_key(
+      PositionConfig::number_keys(), default_gains().position,
+      [](const PositionConfig& c) { c.validate(lfc::Checker("position_controller")); }, "position_controller: ");
+  EXPECT_EQ(error_of([] { (void)load_position("min_thrust_ratio: 0.4\nmax_thrust_ratio: 0.3\n"); }),
+            "g.yaml:3: max_thrust_ratio: must be at least min_thrust_ratio (0.4)");
+}
+
+TEST(AttitudeConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues want = {{"rate_d_cutoff_hz", 55}};
+  lfc::test::expect_members(load_attitude(lfc::test::yaml_lines(want)), AttitudeConfig::number_keys(), want);
+}
+
+TEST(AttitudeConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  lfc::test::expect_loading_refuses_each_key(AttitudeConfig::number_keys(),
+                                             [](const std::string& k, const std::string& v) { (void)load_attitude(k + ": " + v); });
+  lfc::test::expect_validation_refuses_each_key(
+      AttitudeConfig::number_keys(), default_gains().attitude,
+      [](const AttitudeConfig& c) { c.validate(lfc::Checker("attitude_controller")); }, "attitude_controller: ");
 }
 
 TEST(AttitudeController, TorqueSignsAndRateDamping) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
 #include "../model/error_of.hpp"
 
 #include <atomic>
@@ -711,6 +712,29 @@ TEST(LfcConfig, BadValueNamesKeyAndRange) {
   LfcConfig c;
   c.zone_sigmas = 0.1;
   EXPECT_EQ(error_of([&] { LfcGenerator g(c, kBody); }), "lfc: zone_sigmas: 0.1 is out of range [0.5, 10]");
+}
+
+TEST(LfcConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues want = {
+      {"zone_sigmas", 3},          {"cutoff_sigmas", 5},        {"lateral_gain", 2},     {"lateral_ramp_m", 0.3},
+      {"tie_break_m", 0.06},       {"core_m", 0.07},            {"min_relative_speed_mps", 0.03},
+      {"max_ref_speed_mps", 4},    {"max_pull_mps", 2.5},       {"margin_m", 0.2},       {"barrier_rate_ps", 3},
+      {"max_ref_accel_mps2", 4},   {"vehicle_margin_m", 0.25},  {"vehicle_zone_m", 0.5}, {"max_obstacles", 64}};
+  const LfcConfig c = LfcConfig::from_section(lfc::config::Section::load_string(lfc::test::yaml_lines(want), "g.yaml"));
+  lfc::test::expect_members(c, LfcConfig::number_keys(), want);
+  lfc::test::expect_members(c, LfcConfig::integer_keys(), want);
+}
+
+TEST(LfcConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  const auto load = [](const std::string& k, const std::string& v) {
+    (void)LfcConfig::from_section(lfc::config::Section::load_string(k + ": " + v + "\n", "g.yaml"));
+  };
+  const auto validate = [](const LfcConfig& c) { c.validate(lfc::Checker("lfc")); };
+  lfc::test::expect_loading_refuses_each_key(LfcConfig::number_keys(), load);
+  lfc::test::expect_loading_refuses_each_key(LfcConfig::integer_keys(), load);
+  lfc::test::expect_validation_refuses_each_key(LfcConfig::number_keys(), LfcConfig{}, validate, "lfc: ");
+  lfc::test::expect_validation_refuses_each_key(LfcConfig::integer_keys(), LfcConfig{}, validate, "lfc: ");
+  EXPECT_EQ(error_of([&] { load("tie_break_m", "0.5"); }), "g.yaml:1: tie_break_m: must be at most lateral_ramp_m (0.2)");
 }
 
 // The edge from lfc's obstacle value (as rt/lfc/obstacles delivers it): a sphere must arrive

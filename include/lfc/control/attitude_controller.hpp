@@ -19,6 +19,8 @@
 #include "lfc/model/vehicle.hpp"
 
 #include <Eigen/Core>
+
+#include <array>
 #include <Eigen/Geometry>
 
 namespace lfc::control {
@@ -29,6 +31,9 @@ struct AttitudeConfig {
   Eigen::Vector3d max_rate_radps = Eigen::Vector3d::Constant(6.0);
   double rate_d_cutoff_hz = 40.0;
 
+  /// The one (key, range) table of the number keys, read by from_section and checked by
+  /// validate() (the vector gains keep their ranges in validate()).
+  static const std::array<config::NumberKey<AttitudeConfig>, 1>& number_keys();
   static AttitudeConfig from_section(const config::Section& s);
   void validate(const Checker& c) const;
 };

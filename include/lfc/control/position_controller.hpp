@@ -25,6 +25,8 @@
 #include "lfc/model/vehicle.hpp"
 
 #include <Eigen/Core>
+
+#include <array>
 #include <Eigen/Geometry>
 
 namespace lfc::control {
@@ -36,6 +38,9 @@ struct PositionConfig {
   double max_thrust_ratio = 0.9;
   double min_vertical_accel_mps2 = -5.0;
 
+  /// The one (key, range) table of the number keys, read by from_section and checked by
+  /// validate() (the vector gains keep their ranges in validate()).
+  static const std::array<config::NumberKey<PositionConfig>, 4>& number_keys();
   static PositionConfig from_section(const config::Section& s);
   void validate(const Checker& c) const;
 };

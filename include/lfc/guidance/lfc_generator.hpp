@@ -64,6 +64,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -102,6 +103,10 @@ struct LfcConfig {
   double vehicle_zone_m = 0.40;    ///< its detection zone: that radius plus this
 
   /// YAML `lfc:` section, keys as the member names, each optional (default above). Throws ConfigError.
+  /// The one (key, range) tables of the number keys, read by from_section and checked by
+  /// validate() (the vector gains keep their ranges in validate()).
+  static const std::array<config::NumberKey<LfcConfig>, 14>& number_keys();
+  static const std::array<config::IntegerKey<LfcConfig>, 1>& integer_keys();
   static LfcConfig from_section(const config::Section& s);
   void validate(const Checker& c) const;
 };
