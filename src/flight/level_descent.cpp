@@ -13,14 +13,26 @@ void require(bool ok, const char* field, const char* why) {
 }
 }  // namespace
 
+const std::array<config::NumberKey<LevelDescent::Config>, 3>& LevelDescent::Config::number_keys() {
+  using config::Range;
+  static const std::array<config::NumberKey<Config>, 3> keys{{
+      {"speed_gain_per_s", &Config::speed_gain_per_s, Range{0.1, 20}},
+      {"min_thrust_ratio", &Config::min_thrust_ratio, Range{0.5, 0.99}},
+      {"max_thrust_ratio", &Config::max_thrust_ratio, Range{1.01, 1.5}},
+  }};
+  return keys;
+}
+
 LevelDescent::LevelDescent(const Config& config) : cfg_(config) {
   require(std::isfinite(cfg_.mass_kg) && cfg_.mass_kg > 0.0, "mass_kg", "must be > 0");
   require(std::isfinite(cfg_.descent_speed_mps) && cfg_.descent_speed_mps > 0.0, "descent_speed_mps", "must be > 0");
-  require(std::isfinite(cfg_.speed_gain_per_s) && cfg_.speed_gain_per_s > 0.0, "speed_gain_per_s", "must be > 0");
   require(std::isfinite(cfg_.linear_drag_N_per_mps) && cfg_.linear_drag_N_per_mps >= 0.0, "linear_drag_N_per_mps",
           "must be >= 0");
-  require(cfg_.min_thrust_ratio > 0.0 && cfg_.min_thrust_ratio < 1.0, "min_thrust_ratio", "must be in (0, 1)");
-  require(cfg_.max_thrust_ratio > 1.0 && cfg_.max_thrust_ratio < 2.0, "max_thrust_ratio", "must be in (1, 2)");
+  try {
+    config::check_numbers(cfg_, Config::number_keys());
+  } catch (const config::KeyError& e) {
+    throw std::invalid_argument(std::string("LevelDescent::Config.") + e.what());
+  }
 }
 
 void LevelDescent::start(double vel_z_W_mps, double hover_thrust_N) noexcept {

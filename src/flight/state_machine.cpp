@@ -162,15 +162,24 @@ const std::array<config::NumberKey<Config>, 16>& Config::number_keys() {
   return keys;
 }
 
+const std::array<config::IntegerKey<Config>, 2>& Config::integer_keys() {
+  using config::Range;
+  static const std::array<config::IntegerKey<Config>, 2> keys{{
+      config::integer_key<&Config::deadline_miss_limit>("deadline_miss_limit", Range{0, 100000}),
+      config::integer_key<&Config::deadline_land_windows>("deadline_land_windows", Range{1, 600}),
+  }};
+  return keys;
+}
+
 StateMachine::StateMachine(const Config& config) : cfg_(config) {
   // Each key's range first (the table the loader reads through), then the rules between keys.
   try {
     config::check_numbers(cfg_, Config::number_keys());
+    config::check_numbers(cfg_, Config::integer_keys());
   } catch (const config::KeyError& e) {
     throw std::invalid_argument(std::string("flight::Config.") + e.what());
   }
   // Keys outside the table.
-  require(cfg_.deadline_land_windows >= 1, "deadline_land_windows", "must be >= 1");
   require(std::isfinite(cfg_.geofence_hold_s) && cfg_.geofence_hold_s >= 0.0, "geofence_hold_s", "must be >= 0");
   require(positive(cfg_.ahrs_late_ms), "ahrs_late_ms", "must be > 0");
   // The rules between keys.

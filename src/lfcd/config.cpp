@@ -53,10 +53,7 @@ flight::Config flight_config_from_section(const Section& s) {
   c.esc_failure_action = s.choice("esc_failure_action", "land", {"land", "stop"}) == "stop"
                              ? flight::EscFailureAction::kStop
                              : flight::EscFailureAction::kLand;
-  c.deadline_miss_limit =
-      static_cast<std::uint32_t>(s.integer("deadline_miss_limit", c.deadline_miss_limit, Range{0, 100000}));
-  c.deadline_land_windows =
-      static_cast<std::uint32_t>(s.integer("deadline_land_windows", c.deadline_land_windows, Range{1, 600}));
+  config::read_numbers(s, c, flight::Config::integer_keys());
   require_above(s, "ahrs_land_ms", c.ahrs_land_ms, "ahrs_hold_ms", c.ahrs_hold_ms);
   require_above(s, "fc_lost_ms", c.fc_lost_ms, "ahrs_land_ms", c.ahrs_land_ms, true);
   if (s.has("geofence")) {
@@ -82,15 +79,14 @@ flight::Config flight_config_from_section(const Section& s) {
   return c;
 }
 
-flight::LevelDescent::Config descent_config_from_section(const Section& flight_section, double mass_kg) {
+flight::LevelDescent::Config descent_config_from_section(const Section& flight_section, const flight::Config& flight,
+                                                         double mass_kg) {
   flight::LevelDescent::Config c;
   c.mass_kg = mass_kg;
-  c.descent_speed_mps = flight_section.number("blind_descent_speed_mps", c.descent_speed_mps, Range{0.05, 1});
+  c.descent_speed_mps = flight.blind_descent_speed_mps;
   if (flight_section.has("blind_descent")) {
     const Section d = flight_section.section("blind_descent");
-    c.speed_gain_per_s = d.number("speed_gain_per_s", c.speed_gain_per_s, Range{0.1, 20});
-    c.min_thrust_ratio = d.number("min_thrust_ratio", c.min_thrust_ratio, Range{0.5, 0.99});
-    c.max_thrust_ratio = d.number("max_thrust_ratio", c.max_thrust_ratio, Range{1.01, 1.5});
+    config::read_numbers(d, c, flight::LevelDescent::Config::number_keys());
     d.finish();
   }
   return c;
@@ -102,6 +98,14 @@ const std::array<config::NumberKey<CanConfig>, 4>& CanConfig::number_keys() {
       {"node_offline_ms", &CanConfig::node_offline_ms, Range{100, 60000}},
       {"esc_status_timeout_ms", &CanConfig::esc_status_timeout_ms, Range{50, 60000}},
       {"idle_command", &CanConfig::idle_command, Range{0, 0.3}},
+  }};
+  return keys;
+}
+
+const std::array<config::IntegerKey<CanConfig>, 2>& CanConfig::integer_keys() {
+  static const std::array<config::IntegerKey<CanConfig>, 2> keys{{
+      config::integer_key<&CanConfig::command_priority>("command_priority", Range{0, 31}),
+      config::integer_key<&CanConfig::esc_max_error_increase>("esc_max_error_increase", Range{0, 1e6}),
   }};
   return keys;
 }
@@ -141,10 +145,8 @@ CanConfig can_config_from_section(const Section& s) {
     }
   }
   if (c.node_id == c.fc_node_id) throw s.error("fc_node_id", "must differ from node_id");
-  c.command_priority = static_cast<std::uint8_t>(s.integer("command_priority", c.command_priority, Range{0, 31}));
   config::read_numbers(s, c, CanConfig::number_keys());
-  c.esc_max_error_increase =
-      static_cast<std::uint32_t>(s.integer("esc_max_error_increase", c.esc_max_error_increase, Range{0, 1e6}));
+  config::read_numbers(s, c, CanConfig::integer_keys());
   s.finish();
   return c;
 }
@@ -154,6 +156,22 @@ TelemetryConfig telemetry_config_from_section(const Section& s) {
   config::read_numbers(s, c, TelemetryConfig::number_keys());
   c.trajectory_file = s.text("trajectory_file", "");
   c.stage_stamps_file = s.text("stage_stamps_file", "");
+  s.finish();
+  return c;
+}
+
+const std::array<config::NumberKey<ReferenceConfig>, 3>& ReferenceConfig::number_keys() {
+  static const std::array<config::NumberKey<ReferenceConfig>, 3> keys{{
+      {"takeoff_speed_mps", &ReferenceConfig::takeoff_speed_mps, Range{0.05, 3}},
+      {"yaw_rad", &ReferenceConfig::yaw_rad, Range{-3.15, 3.15}},
+      {"hover_filter_s", &ReferenceConfig::hover_filter_s, Range{0.05, 30}},
+  }};
+  return keys;
+}
+
+ReferenceConfig reference_config_from_section(const Section& s) {
+  ReferenceConfig c;
+  config::read_numbers(s, c, ReferenceConfig::number_keys());
   s.finish();
   return c;
 }

@@ -56,7 +56,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
 
   const Section flight_section = root.has("flight") ? root.section("flight") : Section::load_string("{}", root.file());
   c.flight = flight_config_from_section(flight_section);
-  c.descent = descent_config_from_section(flight_section, c.vehicle.mass_kg);
+  c.descent = descent_config_from_section(flight_section, c.flight, c.vehicle.mass_kg);
   c.descent.linear_drag_N_per_mps = c.vehicle.linear_drag_N_per_mps;
   c.can = root.has("can") ? can_config_from_section(root.section("can")) : CanConfig{};
   // The attitude link's graded rules (lfc::flight): the FC flies attitude in attitude mode, and
@@ -68,13 +68,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
                                                    std::to_string(static_cast<int>(c.flight.ahrs_late_ms)) + ")");
   }
   c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
-  if (root.has("reference")) {
-    const Section r = root.section("reference");
-    c.reference.takeoff_speed_mps = r.number("takeoff_speed_mps", c.reference.takeoff_speed_mps, Range{0.05, 3});
-    c.reference.yaw_rad = r.number("yaw_rad", c.reference.yaw_rad, Range{-3.15, 3.15});
-    c.reference.hover_filter_s = r.number("hover_filter_s", c.reference.hover_filter_s, Range{0.05, 30});
-    r.finish();
-  }
+  if (root.has("reference")) c.reference = reference_config_from_section(root.section("reference"));
   c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
   c.stats_file = root.text("stats_file", "");
   root.finish();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -68,6 +70,13 @@ TEST(LevelDescent, BrokenHoverEstimateFallsBackToWeight) {
   EXPECT_DOUBLE_EQ(d.estimated_vel_z_W_mps(), 0.0);
   const double t = d.step(std::numeric_limits<double>::quiet_NaN());
   EXPECT_TRUE(std::isfinite(t));
+}
+
+// The constructor checks the table lfcd's loader reads blind_descent through.
+TEST(LevelDescent, RefusesEachTableKeyOutsideItsRange) {
+  test::expect_validation_refuses_each_key(
+      LevelDescent::Config::number_keys(), LevelDescent::Config{}, [](const LevelDescent::Config& c) { LevelDescent d(c); },
+      "LevelDescent::Config.");
 }
 
 TEST(LevelDescent, RejectsBadConfig) {

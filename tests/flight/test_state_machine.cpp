@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -933,6 +935,11 @@ TEST(FlightConfig, ChecksEveryKeyOfItsTable) {
       EXPECT_NE(std::string(e.what()).find(std::string("flight::Config.") + k.key), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(FlightConfig, ChecksEveryKeyOfItsIntegerTable) {
+  test::expect_validation_refuses_each_key(Config::integer_keys(), Config{}, [](const Config& c) { StateMachine sm(c); },
+                                           "flight::Config.");
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -67,12 +69,49 @@ TEST(LfcdConfig, FlightErrors) {
 }
 
 TEST(LfcdConfig, DescentTakesTheVehicleMass) {
-  const auto c = descent_config_from_section(doc("blind_descent_speed_mps: 0.2\nblind_descent: {speed_gain_per_s: 3}"), 0.249);
+  const Section section = doc("blind_descent_speed_mps: 0.2\nblind_descent: {speed_gain_per_s: 3}");
+  const auto c = descent_config_from_section(section, flight_config_from_section(section), 0.249);
   EXPECT_DOUBLE_EQ(c.mass_kg, 0.249);
   EXPECT_DOUBLE_EQ(c.descent_speed_mps, 0.2);
   EXPECT_DOUBLE_EQ(c.speed_gain_per_s, 3.0);
-  EXPECT_EQ(error_of([] { descent_config_from_section(doc("blind_descent: {min_thrust_ratio: 1.2}"), 1.0); }),
+  EXPECT_EQ(error_of([] { descent_config_from_section(doc("blind_descent: {min_thrust_ratio: 1.2}"), {}, 1.0); }),
             "lfcd.yaml:1: blind_descent.min_thrust_ratio: 1.2 is out of range [0.5, 0.99]");
+}
+
+TEST(LfcdConfig, FlightAndCanIntegerKeysComeFromTheirTables) {
+  const test::KeyValues flight_keys = {{"deadline_miss_limit", 7}, {"deadline_land_windows", 5}};
+  const test::KeyValues can_keys = {{"command_priority", 7}, {"esc_max_error_increase", 50}};
+  test::expect_members(flight_config_from_section(doc(test::yaml_lines(flight_keys))), flight::Config::integer_keys(),
+                       flight_keys);
+  test::expect_members(can_config_from_section(doc(test::yaml_lines(can_keys))), CanConfig::integer_keys(), can_keys);
+  test::expect_loading_refuses_each_key(flight::Config::integer_keys(), [](const std::string& k, const std::string& v) {
+    (void)flight_config_from_section(doc(k + ": " + v));
+  });
+  test::expect_loading_refuses_each_key(CanConfig::integer_keys(), [](const std::string& k, const std::string& v) {
+    (void)can_config_from_section(doc(k + ": " + v));
+  });
+}
+
+TEST(LfcdConfig, DescentReadsEveryKeyOfItsTable) {
+  const test::KeyValues want = {{"speed_gain_per_s", 4}, {"min_thrust_ratio", 0.7}, {"max_thrust_ratio", 1.2}};
+  const auto c = descent_config_from_section(doc("blind_descent: " + test::yaml_flow(want)), {}, 0.3);
+  test::expect_members(c, flight::LevelDescent::Config::number_keys(), want);
+  EXPECT_DOUBLE_EQ(c.descent_speed_mps, flight::Config{}.blind_descent_speed_mps);
+  test::expect_loading_refuses_each_key(
+      flight::LevelDescent::Config::number_keys(),
+      [](const std::string& k, const std::string& v) {
+        (void)descent_config_from_section(doc("blind_descent: {" + k + ": " + v + "}"), {}, 0.3);
+      },
+      "blind_descent.");
+}
+
+TEST(LfcdConfig, ReferenceReadsEveryKeyOfItsTable) {
+  const test::KeyValues want = {{"takeoff_speed_mps", 0.8}, {"yaw_rad", 1.5}, {"hover_filter_s", 2}};
+  test::expect_members(reference_config_from_section(doc(test::yaml_lines(want))), ReferenceConfig::number_keys(), want);
+  test::expect_loading_refuses_each_key(ReferenceConfig::number_keys(), [](const std::string& k, const std::string& v) {
+    (void)reference_config_from_section(doc(k + ": " + v));
+  });
+  EXPECT_EQ(error_of([] { reference_config_from_section(doc("yaw: 1")); }), "lfcd.yaml:1: yaw: unknown key");
 }
 
 TEST(LfcdConfig, CanDefaultsAndErrors) {

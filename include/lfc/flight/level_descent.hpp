@@ -13,6 +13,10 @@
 // Units: N, kg, m/s, s. Threading: owned by one thread; start() and step() are RT-safe.
 // The constructor validates the Config and throws std::invalid_argument; not RT-safe.
 
+#include "lfc/common/config.hpp"
+
+#include <array>
+
 namespace lfc::flight {
 
 class LevelDescent {
@@ -24,6 +28,11 @@ class LevelDescent {
     double min_thrust_ratio = 0.8;   ///< of the hover estimate
     double max_thrust_ratio = 1.1;
     double linear_drag_N_per_mps = 0.0;  ///< the vehicle's translational drag k (force -k v)
+
+    /// The one (key, range) table of the keys of lfcd.yaml's flight.blind_descent, read by the
+    /// loader and checked by the constructor. mass_kg, descent_speed_mps and the drag come from
+    /// the vehicle and flight::Config, which check them.
+    static const std::array<config::NumberKey<Config>, 3>& number_keys();
   };
 
   explicit LevelDescent(const Config& config);

@@ -184,9 +184,10 @@ struct Config {
   Eigen::Vector3d geofence_max_W_m{3.0, 3.0, 2.5};
   double geofence_hold_s = 2.0;
 
-  /// The number keys of lfcd.yaml's flight section with their ranges: the one table that the
-  /// loader reads through and the StateMachine's constructor checks (besides its cross-key rules).
+  /// The number keys of lfcd.yaml's flight section with their ranges: the tables that the loader
+  /// reads through and the StateMachine's constructor checks (besides its cross-key rules).
   static const std::array<config::NumberKey<Config>, 16>& number_keys();
+  static const std::array<config::IntegerKey<Config>, 2>& integer_keys();
 };
 
 /// The most RT loops whose deadline misses the state machine judges (lfcd has four).

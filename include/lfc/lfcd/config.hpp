@@ -49,8 +49,9 @@ struct CanConfig {
   std::uint32_t esc_max_error_increase = 10;  ///< error_count growth per second above: unhealthy
   double idle_command = 0.05;          ///< motor command fraction [0, 1] while ARMED on the ground
 
-  /// The number keys of the can section with their ranges (loading uses this one table).
+  /// The number keys of the can section with their ranges (loading uses these tables).
   static const std::array<config::NumberKey<CanConfig>, 4>& number_keys();
+  static const std::array<config::IntegerKey<CanConfig>, 2>& integer_keys();
 };
 
 struct TelemetryConfig {
@@ -67,10 +68,22 @@ struct TelemetryConfig {
   static const std::array<config::NumberKey<TelemetryConfig>, 2>& number_keys();
 };
 
+struct ReferenceConfig {
+  double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
+  double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
+  double hover_filter_s = 1.0;     ///< time constant of the hover-thrust estimate
+
+  /// The number keys of the reference section with their ranges (loading uses this one table).
+  static const std::array<config::NumberKey<ReferenceConfig>, 3>& number_keys();
+};
+
 /// Parsers of the daemon's own sections (each calls finish() on its section).
 flight::Config flight_config_from_section(const config::Section& s);
-flight::LevelDescent::Config descent_config_from_section(const config::Section& s, double mass_kg);
+/// The flight section's blind_descent keys; the sink rate is `flight`'s blind_descent_speed_mps.
+flight::LevelDescent::Config descent_config_from_section(const config::Section& s, const flight::Config& flight,
+                                                         double mass_kg);
 CanConfig can_config_from_section(const config::Section& s);
 TelemetryConfig telemetry_config_from_section(const config::Section& s);
+ReferenceConfig reference_config_from_section(const config::Section& s);
 
 }  // namespace lfc::lfcd

@@ -27,12 +27,6 @@
 
 namespace lfc::lfcd {
 
-struct ReferenceConfig {
-  double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
-  double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
-  double hover_filter_s = 1.0;     ///< time constant of the hover-thrust estimate
-};
-
 struct DaemonConfig {
   std::string file;
   OutputMode output_mode = OutputMode::kAttitude;
