@@ -58,5 +58,7 @@ dds:
 # Scheduled faults (also typed on lfc-sim's stdin at run time, see lfc-sim --help):
 #   {kind: mocap_dropout | mocap_latency | mocap_nan | mocap_jump | silent_node | failed_esc,
 #    start_s: s, duration_s: s (0 = to the end), from: start | takeoff,
-#    node_id: (silent_node), esc_index: 0..3 (failed_esc), latency_ms: (mocap_latency), jump_m: (mocap_jump)}
+#    and the kind's own argument, required: node_id: 1..127 (silent_node), esc_index: 0..3
+#    (failed_esc, esc_errors), latency_ms: 0..2000 (mocap_latency), jump_m: -100..100 (mocap_jump),
+#    rate_hz: 1..1000 (mocap_rate), jitter_ms: 0..2000 (mocap_jitter); stdin takes the same ranges}
 faults: []

@@ -21,14 +21,29 @@ GainSet GainSet::load(const std::string& name_or_path, const std::string& referr
   return g;
 }
 
+const std::array<config::NumberKey<Sensing>, 4>& Sensing::number_keys() {
+  using config::Range;
+  static const std::array<config::NumberKey<Sensing>, 4> keys{{
+      {"mocap_rate_hz", &Sensing::mocap_rate_hz, Range{10.0, 500.0}},
+      {"mocap_latency_ms", &Sensing::mocap_latency_ms, Range{0.0, 90.0}},
+      {"mocap_noise_m", &Sensing::mocap_noise_m, Range{0.0, 0.05}},
+      {"mocap_jitter_ms", &Sensing::mocap_jitter_ms, Range{0.0, 50.0}},
+  }};
+  return keys;
+}
+
+const std::array<config::IntegerKey<Sensing>, 1>& Sensing::integer_keys() {
+  static const std::array<config::IntegerKey<Sensing>, 1> keys{{
+      config::integer_key<&Sensing::seed>("seed", config::Range{0, 1000000000}),
+  }};
+  return keys;
+}
+
 Sensing Sensing::from_section(const config::Section& s) {
   Sensing c;
   c.enabled = true;
-  c.mocap_rate_hz = s.number("mocap_rate_hz", c.mocap_rate_hz, {10.0, 500.0});
-  c.mocap_latency_ms = s.number("mocap_latency_ms", c.mocap_latency_ms, {0.0, 90.0});
-  c.mocap_noise_m = s.number("mocap_noise_m", c.mocap_noise_m, {0.0, 0.05});
-  c.mocap_jitter_ms = s.number("mocap_jitter_ms", c.mocap_jitter_ms, {0.0, 50.0});
-  c.seed = static_cast<std::uint64_t>(s.integer("seed", 1, {0, 1000000000}));
+  config::read_numbers(s, c, number_keys());
+  config::read_numbers(s, c, integer_keys());
   if (c.mocap_latency_ms + c.mocap_jitter_ms > 95.0) {
     throw s.error("mocap_jitter_ms", "latency plus jitter must stay below the mocap chain's 100 ms stale limit");
   }
@@ -124,7 +139,7 @@ FleetSpec fleet_from_section(const config::Section& s, const Scenario& sc) {
       fv.vehicle_file = config::resolve_named_file(v.text("vehicle"), "vehicles", v.file(), "vehicle");
       fv.vehicle = model::VehicleParams::from_section(config::Section::load_file(fv.vehicle_file));
     }
-    fv.stop_s = v.has("stop_s") ? v.number("stop_s", {0.0, 3600.0}) : -1.0;
+    config::read_numbers(v, fv, FleetVehicle::number_keys());
     v.finish();
     f.vehicles.push_back(std::move(fv));
   }
@@ -139,6 +154,20 @@ Scenario Scenario::load(const std::string& path) {
   return sc;
 }
 
+const std::array<config::NumberKey<FleetVehicle>, 1>& FleetVehicle::number_keys() {
+  static const std::array<config::NumberKey<FleetVehicle>, 1> keys{{
+      {"stop_s", &FleetVehicle::stop_s, config::Range{0.0, 3600.0}},
+  }};
+  return keys;
+}
+
+const std::array<config::NumberKey<Scenario>, 1>& Scenario::number_keys() {
+  static const std::array<config::NumberKey<Scenario>, 1> keys{{
+      {"duration_s", &Scenario::duration_s, config::Range{0.1, 3600.0}, config::Presence::kRequired},
+  }};
+  return keys;
+}
+
 Scenario Scenario::from_section(const config::Section& s) {
   Scenario sc;
   sc.file = s.file();
@@ -146,7 +175,7 @@ Scenario Scenario::from_section(const config::Section& s) {
   if (sc.name.empty() || sc.name.find_first_of("/\\\"\n") != std::string::npos) {
     throw s.error("name", "must be a non-empty name without '/', '\\', '\"' or newlines");
   }
-  sc.duration_s = s.number("duration_s", {0.1, 3600.0});
+  config::read_numbers(s, sc, number_keys());
   const std::string vehicle = s.text("vehicle");
   sc.vehicle_file = config::resolve_named_file(vehicle, "vehicles", s.file(), "vehicle");
   sc.vehicle = model::VehicleParams::from_section(config::Section::load_file(sc.vehicle_file));

@@ -52,21 +52,68 @@ bool fault_kind_from_string(const std::string& s, FaultKind& out) noexcept {
   return false;
 }
 
+const std::array<config::NumberKey<Fault>, 2>& Fault::number_keys() {
+  static const std::array<config::NumberKey<Fault>, 2> keys{{
+      {"start_s", &Fault::start_s, Range{0, 86400}},
+      {"duration_s", &Fault::duration_s, Range{0, 86400}},
+  }};
+  return keys;
+}
+
+const std::array<config::NumberKey<Fault>, 4>& Fault::argument_keys() {
+  constexpr auto kRequired = config::Presence::kRequired;
+  static const std::array<config::NumberKey<Fault>, 4> keys{{
+      {"latency_ms", &Fault::latency_ms, Range{0, 2000}, kRequired},
+      {"jump_m", &Fault::jump_m, Range{-100, 100}, kRequired},
+      {"rate_hz", &Fault::rate_hz, Range{1, 1000}, kRequired},
+      {"jitter_ms", &Fault::jitter_ms, Range{0, 2000}, kRequired},
+  }};
+  return keys;
+}
+
+const std::array<config::IntegerKey<Fault>, 2>& Fault::integer_argument_keys() {
+  constexpr auto kRequired = config::Presence::kRequired;
+  static const std::array<config::IntegerKey<Fault>, 2> keys{{
+      config::integer_key<&Fault::node_id>("node_id", Range{1, 127}, 1.0, kRequired),
+      config::integer_key<&Fault::esc_index>("esc_index", Range{0, 3}, 1.0, kRequired),
+  }};
+  return keys;
+}
+
+namespace {
+
+/// The argument of a fault kind: its key in Fault's argument tables and its name on the command
+/// line.
+struct KindArgument {
+  FaultKind kind;
+  const char* key;
+  const char* noun;  // "ESC index must be 0..3"
+  const char* unit;
+};
+constexpr KindArgument kArguments[] = {
+    {FaultKind::kSilentNode, "node_id", "node ID", ""},  {FaultKind::kFailedEsc, "esc_index", "ESC index", ""},
+    {FaultKind::kEscErrors, "esc_index", "ESC index", ""}, {FaultKind::kMocapLatency, "latency_ms", "latency", " ms"},
+    {FaultKind::kMocapJump, "jump_m", "jump", " m"},     {FaultKind::kMocapRate, "rate_hz", "rate", " Hz"},
+    {FaultKind::kMocapJitter, "jitter_ms", "jitter", " ms"},
+};
+
+const KindArgument* argument_of(FaultKind kind) {
+  for (const auto& a : kArguments) {
+    if (a.kind == kind) return &a;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 Fault fault_from_section(const Section& s) {
   Fault f;
   fault_kind_from_string(s.choice("kind", kind_names()), f.kind);
-  f.start_s = s.number("start_s", 0.0, Range{0, 86400});
-  f.duration_s = s.number("duration_s", 0.0, Range{0, 86400});
+  config::read_numbers(s, f, Fault::number_keys());
   f.from_takeoff = s.choice("from", "start", {"start", "takeoff"}) == "takeoff";
-  switch (f.kind) {
-    case FaultKind::kSilentNode: f.node_id = node_id(s, "node_id", 0); break;
-    case FaultKind::kFailedEsc:
-    case FaultKind::kEscErrors: f.esc_index = static_cast<std::uint8_t>(s.integer("esc_index", Range{0, 3})); break;
-    case FaultKind::kMocapLatency: f.latency_ms = s.number("latency_ms", Range{0, 2000}); break;
-    case FaultKind::kMocapJump: f.jump_m = s.number("jump_m", Range{-100, 100}); break;
-    case FaultKind::kMocapRate: f.rate_hz = s.number("rate_hz", Range{1, 1000}); break;
-    case FaultKind::kMocapJitter: f.jitter_ms = s.number("jitter_ms", Range{0, 2000}); break;
-    default: break;
+  if (const KindArgument* a = argument_of(f.kind)) {
+    if (const auto* k = config::find_key(Fault::argument_keys(), a->key)) config::read_key(s, f, *k);
+    if (const auto* k = config::find_key(Fault::integer_argument_keys(), a->key)) config::read_key(s, f, *k);
   }
   s.finish();
   return f;
@@ -78,36 +125,18 @@ std::string fault_from_command(const std::string& line, Fault& out) {
   in >> word;
   Fault f;
   if (!fault_kind_from_string(word, f.kind)) return "unknown fault '" + word + "'";
-  double arg = 0.0;
-  const bool needs_arg = f.kind == FaultKind::kMocapLatency || f.kind == FaultKind::kMocapJump ||
-                         f.kind == FaultKind::kSilentNode || f.kind == FaultKind::kFailedEsc ||
-                         f.kind == FaultKind::kEscErrors ||
-                         f.kind == FaultKind::kMocapRate || f.kind == FaultKind::kMocapJitter;
-  if (needs_arg && !(in >> arg)) return word + ": missing argument";
-  switch (f.kind) {
-    case FaultKind::kSilentNode:
-      if (arg < 1 || arg > 127) return word + ": node ID must be 1..127";
-      f.node_id = static_cast<std::uint8_t>(arg);
-      break;
-    case FaultKind::kFailedEsc:
-    case FaultKind::kEscErrors:
-      if (arg < 0 || arg > 3) return word + ": ESC index must be 0..3";
-      f.esc_index = static_cast<std::uint8_t>(arg);
-      break;
-    case FaultKind::kMocapLatency:
-      if (arg < 0 || arg > 2000) return word + ": latency must be 0..2000 ms";
-      f.latency_ms = arg;
-      break;
-    case FaultKind::kMocapJump: f.jump_m = arg; break;
-    case FaultKind::kMocapRate:
-      if (arg < 1 || arg > 1000) return word + ": rate must be 1..1000 Hz";
-      f.rate_hz = arg;
-      break;
-    case FaultKind::kMocapJitter:
-      if (arg < 0 || arg > 2000) return word + ": jitter must be 0..2000 ms";
-      f.jitter_ms = arg;
-      break;
-    default: break;
+  if (const KindArgument* a = argument_of(f.kind)) {
+    double arg = 0.0;
+    if (!(in >> arg)) return word + ": missing argument";
+    const auto* n = config::find_key(Fault::argument_keys(), a->key);
+    const auto* i = config::find_key(Fault::integer_argument_keys(), a->key);
+    const config::Range& range = n != nullptr ? n->range : i->range;
+    if (!range.contains(arg)) {
+      return word + ": " + a->noun + " must be " + config::format_number(range.min) + ".." +
+             config::format_number(range.max) + a->unit;
+    }
+    if (n != nullptr) f.*n->field = arg;
+    if (i != nullptr) i->set(f, static_cast<std::int64_t>(arg));
   }
   double duration = 0.0;
   if (in >> duration) {
@@ -120,28 +149,61 @@ std::string fault_from_command(const std::string& line, Fault& out) {
   return "";
 }
 
+const std::array<config::NumberKey<MocapSimConfig>, 5>& MocapSimConfig::number_keys() {
+  static const std::array<config::NumberKey<MocapSimConfig>, 5> keys{{
+      {"rate_hz", &MocapSimConfig::rate_hz, Range{1, 1000}},
+      {"latency_ms", &MocapSimConfig::latency_ms, Range{0, 2000}},
+      {"noise_pos_m", &MocapSimConfig::noise_pos_m, Range{0, 1}},
+      {"noise_rot_rad", &MocapSimConfig::noise_rot_rad, Range{0, 1}},
+      {"dropout_probability", &MocapSimConfig::dropout_probability, Range{0, 1}},
+  }};
+  return keys;
+}
+
+const std::array<config::IntegerKey<MocapSimConfig>, 1>& MocapSimConfig::integer_keys() {
+  static const std::array<config::IntegerKey<MocapSimConfig>, 1> keys{{
+      config::integer_key<&MocapSimConfig::seed>("seed", Range{0, 4294967295.0}),
+  }};
+  return keys;
+}
+
+const std::array<config::NumberKey<CanSimConfig>, 6>& CanSimConfig::number_keys() {
+  static const std::array<config::NumberKey<CanSimConfig>, 6> keys{{
+      {"ahrs_rate_hz", &CanSimConfig::ahrs_rate_hz, Range{1, 1000}},
+      {"esc_status_rate_hz", &CanSimConfig::esc_status_rate_hz, Range{0.1, 100}},
+      {"esc_timeout_ms", &CanSimConfig::esc_timeout_ms, Range{10, 5000}},
+      {"setpoint_timeout_ms", &CanSimConfig::setpoint_timeout_ms, Range{10, 5000}},
+      {"offboard_loss_ms", &CanSimConfig::offboard_loss_ms, Range{10, 60000}},
+      {"failsafe_descent_mps", &CanSimConfig::failsafe_descent_mps, Range{0.05, 3}},
+  }};
+  return keys;
+}
+
+const std::array<config::NumberKey<SimConfig>, 5>& SimConfig::number_keys() {
+  static const std::array<config::NumberKey<SimConfig>, 5> keys{{
+      {"ground_z_m", &SimConfig::ground_z_m, Range{-10, 10}},
+      {"physics_rate_hz", &SimConfig::physics_rate_hz, Range{100, 2000}},
+      {"io_rate_hz", &SimConfig::io_rate_hz, Range{50, 2000}},
+      {"obstacles_rate_hz", &SimConfig::obstacles_rate_hz, Range{0.1, 100}},
+      {"trajectory_rate_hz", &SimConfig::trajectory_rate_hz, Range{1, 500}},
+  }};
+  return keys;
+}
+
 SimConfig SimConfig::from_section(const Section& root) {
   SimConfig c;
   c.file = root.file();
   const std::string scenario_path =
       config::resolve_named_file(root.text("scenario"), "sim-scenarios", root.file(), "scenario");
   c.scenario = scenario::Scenario::load(scenario_path);
-  c.ground_z_m = root.number("ground_z_m", 0.0, Range{-10, 10});
-  c.physics_rate_hz = root.number("physics_rate_hz", c.physics_rate_hz, Range{100, 2000});
-  c.io_rate_hz = root.number("io_rate_hz", c.io_rate_hz, Range{50, 2000});
+  config::read_numbers(root, c, number_keys());
   if (c.io_rate_hz > c.physics_rate_hz) throw root.error("io_rate_hz", "must not exceed physics_rate_hz");
-  c.obstacles_rate_hz = root.number("obstacles_rate_hz", c.obstacles_rate_hz, Range{0.1, 100});
   c.obstacles_clock = root.choice("obstacles_clock", "start", {"start", "command"}) == "command" ? ObstacleClock::kCommand
                                                                                               : ObstacleClock::kStart;
-  c.trajectory_rate_hz = root.number("trajectory_rate_hz", c.trajectory_rate_hz, Range{1, 500});
   if (root.has("mocap")) {
     const Section m = root.section("mocap");
-    c.mocap.rate_hz = m.number("rate_hz", c.mocap.rate_hz, Range{1, 1000});
-    c.mocap.latency_ms = m.number("latency_ms", c.mocap.latency_ms, Range{0, 2000});
-    c.mocap.noise_pos_m = m.number("noise_pos_m", c.mocap.noise_pos_m, Range{0, 1});
-    c.mocap.noise_rot_rad = m.number("noise_rot_rad", c.mocap.noise_rot_rad, Range{0, 1});
-    c.mocap.dropout_probability = m.number("dropout_probability", c.mocap.dropout_probability, Range{0, 1});
-    c.mocap.seed = static_cast<std::uint32_t>(m.integer("seed", c.mocap.seed, Range{0, 4294967295.0}));
+    config::read_numbers(m, c.mocap, MocapSimConfig::number_keys());
+    config::read_numbers(m, c.mocap, MocapSimConfig::integer_keys());
     m.finish();
   }
   if (root.has("can")) {
@@ -154,15 +216,10 @@ SimConfig SimConfig::from_section(const Section& root) {
       const auto ids = s.number_list("esc_node_ids", 4, Range{1, 127});
       for (std::size_t i = 0; i < 4; ++i) c.can.esc_node_ids[i] = static_cast<std::uint8_t>(ids[i]);
     }
-    c.can.ahrs_rate_hz = s.number("ahrs_rate_hz", c.can.ahrs_rate_hz, Range{1, 1000});
-    c.can.esc_status_rate_hz = s.number("esc_status_rate_hz", c.can.esc_status_rate_hz, Range{0.1, 100});
-    c.can.esc_timeout_ms = s.number("esc_timeout_ms", c.can.esc_timeout_ms, Range{10, 5000});
-    c.can.setpoint_timeout_ms = s.number("setpoint_timeout_ms", c.can.setpoint_timeout_ms, Range{10, 5000});
-    c.can.offboard_loss_ms = s.number("offboard_loss_ms", c.can.offboard_loss_ms, Range{10, 60000});
+    config::read_numbers(s, c.can, CanSimConfig::number_keys());
     if (c.can.offboard_loss_ms < c.can.setpoint_timeout_ms) {
       throw s.error("offboard_loss_ms", "must be >= setpoint_timeout_ms (" + std::to_string(c.can.setpoint_timeout_ms) + ")");
     }
-    c.can.failsafe_descent_mps = s.number("failsafe_descent_mps", c.can.failsafe_descent_mps, Range{0.05, 3});
     s.finish();
   }
   c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();

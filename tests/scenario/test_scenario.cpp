@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
 #include "../model/error_of.hpp"
 
 #include <cmath>
@@ -475,6 +476,49 @@ TEST(ScenarioErrors, FleetSectionsAreCheckedByName) {
   EXPECT_EQ(load_error(base + "  vehicles: [{name: a, offset_m: [0, 0, 0], stop_s: -1}]\n"),
             "bad.yaml:6: fleet.vehicles[0].stop_s: -1 is out of range [0, 3600]");
   EXPECT_EQ(load_error(base + "  vehicles: []\n"), "bad.yaml:6: fleet.vehicles: needs 1 to 32 vehicles, has 0");
+}
+
+using lfc::scenario::Sensing;
+
+const char* kRest = "vehicle: ardrone2\nreference: {type: hover, position_m: [0, 0, 1]}\n";
+
+TEST(ScenarioKeys, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues top = {{"duration_s", 12}};
+  const lfc::test::KeyValues sensing = {
+      {"mocap_rate_hz", 120}, {"mocap_latency_ms", 10}, {"mocap_noise_m", 0.002}, {"mocap_jitter_ms", 5}, {"seed", 7}};
+  const lfc::test::KeyValues fleet_vehicle = {{"stop_s", 4}};
+  const Scenario sc = Scenario::from_section(lfc::config::Section::load_string(
+      "name: t\n" + lfc::test::yaml_lines(top) + kRest + "sensing: " + lfc::test::yaml_flow(sensing) +
+          "\nfleet:\n  vehicles: [{name: a, offset_m: [0, 0, 0], stop_s: " +
+          lfc::config::format_number(fleet_vehicle.at("stop_s")) + "}]\n",
+      "k.yaml"));
+  lfc::test::expect_members(sc, Scenario::number_keys(), top);
+  EXPECT_TRUE(sc.sensing.enabled);
+  lfc::test::expect_members(sc.sensing, Sensing::number_keys(), sensing);
+  lfc::test::expect_members(sc.sensing, Sensing::integer_keys(), sensing);
+  ASSERT_TRUE(sc.fleet.has_value());
+  ASSERT_EQ(sc.fleet->vehicles.size(), 1u);
+  lfc::test::expect_members(sc.fleet->vehicles[0], FleetVehicle::number_keys(), fleet_vehicle);
+}
+
+TEST(ScenarioKeys, LoadingRefusesEachTableKeyOutsideItsRange) {
+  const auto load = [](const std::string& text) {
+    (void)Scenario::from_section(lfc::config::Section::load_string(text, "k.yaml"));
+  };
+  lfc::test::expect_loading_refuses_each_key(Scenario::number_keys(), [&](const std::string& k, const std::string& v) {
+    load("name: t\n" + k + ": " + v + "\n" + kRest);
+  });
+  const auto sensing = [&](const std::string& k, const std::string& v) {
+    load(std::string(kGood) + "sensing: {" + k + ": " + v + "}\n");
+  };
+  lfc::test::expect_loading_refuses_each_key(Sensing::number_keys(), sensing, "sensing.");
+  lfc::test::expect_loading_refuses_each_key(Sensing::integer_keys(), sensing, "sensing.");
+  lfc::test::expect_loading_refuses_each_key(
+      FleetVehicle::number_keys(),
+      [&](const std::string& k, const std::string& v) {
+        load(std::string(kGood) + "fleet:\n  vehicles: [{name: a, offset_m: [0, 0, 0], " + k + ": " + v + "}]\n");
+      },
+      "fleet.vehicles[0].");
 }
 
 TEST(Cli, AFleetWritesEachVehiclesFilesAndTheFleetSummary) {

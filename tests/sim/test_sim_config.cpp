@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
+
 #include <string>
 
 namespace lfc::sim {
@@ -60,6 +62,35 @@ TEST(SimConfig, Errors) {
             "sim.yaml:2: faults[0].rate_hz: 0 is out of range [1, 1000]");
 }
 
+TEST(SimConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const test::KeyValues root = {{"ground_z_m", 0.5},        {"physics_rate_hz", 500},  {"io_rate_hz", 250},
+                                {"obstacles_rate_hz", 20},  {"trajectory_rate_hz", 40}};
+  const test::KeyValues mocap = {{"rate_hz", 120},        {"latency_ms", 7},           {"noise_pos_m", 0.001},
+                                 {"noise_rot_rad", 0.002}, {"dropout_probability", 0.1}, {"seed", 3e9}};
+  const test::KeyValues can = {{"ahrs_rate_hz", 250},        {"esc_status_rate_hz", 20}, {"esc_timeout_ms", 300},
+                               {"setpoint_timeout_ms", 250}, {"offboard_loss_ms", 1500}, {"failsafe_descent_mps", 0.4}};
+  const SimConfig c = SimConfig::from_section(config::Section::load_string(
+      kScenario + test::yaml_lines(root) + "mocap: " + test::yaml_flow(mocap) + "\ncan: " + test::yaml_flow(can) + "\n",
+      "sim.yaml"));
+  test::expect_members(c, SimConfig::number_keys(), root);
+  test::expect_members(c.mocap, MocapSimConfig::number_keys(), mocap);
+  test::expect_members(c.mocap, MocapSimConfig::integer_keys(), mocap);
+  test::expect_members(c.can, CanSimConfig::number_keys(), can);
+}
+
+TEST(SimConfig, LoadingRefusesEachTableKeyOutsideItsRange) {
+  const auto in = [](const std::string& section) {
+    return [section](const std::string& k, const std::string& v) {
+      const std::string line = section.empty() ? k + ": " + v : section + ": {" + k + ": " + v + "}";
+      (void)SimConfig::from_section(config::Section::load_string(kScenario + line + "\n", "sim.yaml"));
+    };
+  };
+  test::expect_loading_refuses_each_key(SimConfig::number_keys(), in(""));
+  test::expect_loading_refuses_each_key(MocapSimConfig::number_keys(), in("mocap"), "mocap.");
+  test::expect_loading_refuses_each_key(MocapSimConfig::integer_keys(), in("mocap"), "mocap.");
+  test::expect_loading_refuses_each_key(CanSimConfig::number_keys(), in("can"), "can.");
+}
+
 TEST(SimConfig, ObstaclesAsBodiesAndTheirClock) {
   const std::string body =
       "dds:\n  obstacles:\n    source: bodies\n    bodies:\n"
@@ -92,6 +123,49 @@ TEST(SimConfig, ScheduledFault) {
   EXPECT_EQ(c.faults[0].kind, FaultKind::kMocapDropout);
   EXPECT_TRUE(c.faults[0].from_takeoff);
   EXPECT_DOUBLE_EQ(c.faults[0].duration_s, 2.0);
+}
+
+// Every key of a faults entry, each with the kind that takes it.
+TEST(SimConfig, EveryFaultKeyIsReadIntoItsMember) {
+  const auto fault = [](const std::string& entry) {
+    return fault_from_section(config::Section::load_string(entry, "f.yaml"));
+  };
+  const Fault d = fault("{kind: mocap_dropout, start_s: 3, duration_s: 4}");
+  EXPECT_DOUBLE_EQ(d.start_s, 3.0);
+  EXPECT_DOUBLE_EQ(d.duration_s, 4.0);
+  EXPECT_DOUBLE_EQ(fault("{kind: mocap_latency, latency_ms: 40}").latency_ms, 40.0);
+  EXPECT_DOUBLE_EQ(fault("{kind: mocap_jump, jump_m: -2}").jump_m, -2.0);
+  EXPECT_DOUBLE_EQ(fault("{kind: mocap_rate, rate_hz: 30}").rate_hz, 30.0);
+  EXPECT_DOUBLE_EQ(fault("{kind: mocap_jitter, jitter_ms: 12}").jitter_ms, 12.0);
+  EXPECT_EQ(fault("{kind: silent_node, node_id: 21}").node_id, 21);
+  EXPECT_EQ(fault("{kind: failed_esc, esc_index: 2}").esc_index, 2);
+  EXPECT_EQ(fault("{kind: esc_errors, esc_index: 3}").esc_index, 3);
+  // A kind reads its own argument only, and needs it.
+  EXPECT_EQ(test::what_of([&] { (void)fault("{kind: mocap_rate, rate_hz: 30, latency_ms: 5}"); }),
+            "f.yaml:1: latency_ms: unknown key");
+  EXPECT_EQ(test::what_of([&] { (void)fault("{kind: silent_node}"); }), "f.yaml:1: node_id: required key is missing");
+}
+
+// The file and the command line check a fault's argument against the same range.
+TEST(SimConfig, FaultFileAndCommandLineRefuseEachKeyOutsideItsRange) {
+  const auto kind_of = [](const std::string& key) -> std::string {
+    if (key == "node_id") return "silent_node";
+    if (key == "esc_index") return "failed_esc";
+    if (key == "latency_ms") return "mocap_latency";
+    if (key == "jump_m") return "mocap_jump";
+    if (key == "rate_hz") return "mocap_rate";
+    if (key == "jitter_ms") return "mocap_jitter";
+    return "mocap_dropout";
+  };
+  const auto load = [&](const std::string& k, const std::string& v) {
+    (void)fault_from_section(config::Section::load_string("{kind: " + kind_of(k) + ", " + k + ": " + v + "}", "f.yaml"));
+  };
+  test::expect_loading_refuses_each_key(Fault::number_keys(), load);
+  test::expect_loading_refuses_each_key(Fault::argument_keys(), load);
+  test::expect_loading_refuses_each_key(Fault::integer_argument_keys(), load);
+  Fault f;
+  EXPECT_EQ(fault_from_command("mocap_jump 101", f), "mocap_jump: jump must be -100..100 m");
+  EXPECT_EQ(fault_from_command("mocap_latency 2001", f), "mocap_latency: latency must be 0..2000 ms");
 }
 
 TEST(SimFaultCommand, ParsesEveryKind) {

@@ -45,6 +45,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -75,6 +76,9 @@ struct Sensing {
   std::uint64_t seed = 1;
 
   static Sensing from_section(const config::Section& s);
+  /// The keys of the sensing section with their ranges (loading uses these tables).
+  static const std::array<config::NumberKey<Sensing>, 4>& number_keys();
+  static const std::array<config::IntegerKey<Sensing>, 1>& integer_keys();
 };
 
 enum class FleetGraph : unsigned char { complete, ring, leader_only };
@@ -87,6 +91,9 @@ struct FleetVehicle {
   model::VehicleParams vehicle;
   std::string vehicle_file;
   double stop_s = -1.0;  ///< < 0: never
+
+  /// The number keys of a fleet.vehicles entry with their ranges (loading uses this table).
+  static const std::array<config::NumberKey<FleetVehicle>, 1>& number_keys();
 };
 
 struct FleetSpec {
@@ -114,6 +121,8 @@ struct Scenario {
   /// Refuses (ConfigError) a scenario with an obstacle no zone can serve (unservable()).
   static Scenario load(const std::string& path);
   static Scenario from_section(const config::Section& s);
+  /// The number keys at the top of a scenario file with their ranges (loading uses this table).
+  static const std::array<config::NumberKey<Scenario>, 1>& number_keys();
   /// Empty, or why an obstacle cannot be avoided whatever the zone: it passes the leader faster
   /// than the reference may move (lfc.max_ref_speed_mps), or than the vehicle can brake for it
   /// (barrier_rate_ps x speed above g tan(max_tilt)), while its field can reach the leader.

@@ -8,6 +8,7 @@
 #include "lfc/dds/config.hpp"
 #include "lfc/scenario/scenario.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,6 +42,13 @@ struct Fault {
   double jump_m = 0.0;       ///< kMocapJump
   double rate_hz = 0.0;      ///< kMocapRate
   double jitter_ms = 0.0;    ///< kMocapJitter
+
+  /// The number keys of a faults entry with their ranges: start_s and duration_s, read for every
+  /// kind; the kinds' arguments (each kind reads its own, required), for sim.yaml and the
+  /// command line alike.
+  static const std::array<config::NumberKey<Fault>, 2>& number_keys();
+  static const std::array<config::NumberKey<Fault>, 4>& argument_keys();
+  static const std::array<config::IntegerKey<Fault>, 2>& integer_argument_keys();
 };
 
 struct MocapSimConfig {
@@ -50,6 +58,10 @@ struct MocapSimConfig {
   double noise_rot_rad = 0.001;   ///< std dev per axis (small rotation)
   double dropout_probability = 0.0;  ///< each sample independently
   std::uint32_t seed = 1;
+
+  /// The keys of sim.yaml's mocap section with their ranges (loading uses these tables).
+  static const std::array<config::NumberKey<MocapSimConfig>, 5>& number_keys();
+  static const std::array<config::IntegerKey<MocapSimConfig>, 1>& integer_keys();
 };
 
 struct CanSimConfig {
@@ -63,6 +75,9 @@ struct CanSimConfig {
   double setpoint_timeout_ms = 200.0;
   double offboard_loss_ms = 1000.0;     ///< in the air: the last setpoint flown this long (PX4 COM_OF_LOSS_T)
   double failsafe_descent_mps = 0.3;    ///< then the FC's own level descent
+
+  /// The number keys of sim.yaml's can section with their ranges (loading uses this table).
+  static const std::array<config::NumberKey<CanSimConfig>, 6>& number_keys();
 };
 
 /// When the scenario's obstacles start moving (their motion's t = 0).
@@ -91,6 +106,8 @@ struct SimConfig {
 
   static SimConfig load(const std::string& path);
   static SimConfig from_section(const config::Section& root);
+  /// The number keys at sim.yaml's top level with their ranges (loading uses this table).
+  static const std::array<config::NumberKey<SimConfig>, 5>& number_keys();
 };
 
 /// One fault from a mapping {kind, start_s, duration_s, from, node_id, esc_index, latency_ms,
