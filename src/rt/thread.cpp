@@ -132,11 +132,14 @@ bool lock_process_memory() {
 // ---------------------------------------------------------------------------------------------
 // ThreadConfig
 
+namespace {
+constexpr double kNsPerUs = 1000.0;  // the *_us keys fill the *_ns members
+}  // namespace
+
 const std::array<config::IntegerKey<ThreadConfig>, 9>& ThreadConfig::integer_keys() {
   using config::integer_key;
   using config::Presence;
   using config::Range;
-  constexpr double kNsPerUs = 1000.0;
   static const std::array<config::IntegerKey<ThreadConfig>, 9> keys{{
       integer_key<&ThreadConfig::priority>("priority", Range{0, 99}),
       integer_key<&ThreadConfig::period_ns>("period_us", Range{1, 10'000'000}, kNsPerUs, Presence::kRequired),
@@ -167,7 +170,7 @@ void ThreadConfig::validate() const {
   }
   // The rules between keys.
   if (deadline_ns > period_ns) {
-    bad("deadline_us", config::format_number(static_cast<double>(deadline_ns) / 1000.0), "must not exceed period_us");
+    bad("deadline_us", config::format_number(static_cast<double>(deadline_ns) / kNsPerUs), "must not exceed period_us");
   }
   if (prefault_kib + 64 > stack_kib)
     bad("prefault_kib", std::to_string(prefault_kib), "must be <= stack_kib - 64 = " + std::to_string(stack_kib - 64));

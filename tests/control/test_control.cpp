@@ -192,6 +192,16 @@ AttitudeConfig load_attitude(const std::string& keys) {
       lfc::config::Section::load_string("attitude: " + kPid + "\nrate: " + kPid + "\n" + keys, "g.yaml"));
 }
 
+// Loading (through `load`, which takes "key: value") and validate() against a Checker named
+// `component` refuse each key of `Config`'s table outside its range.
+template <typename Config, typename Load>
+void expect_each_key_refused(Load load, const Config& valid, const std::string& component) {
+  lfc::test::expect_loading_refuses_each_key(Config::number_keys(),
+                                             [&](const std::string& k, const std::string& v) { (void)load(k + ": " + v); });
+  lfc::test::expect_validation_refuses_each_key(
+      Config::number_keys(), valid, [&](const Config& c) { c.validate(lfc::Checker(component)); }, component + ": ");
+}
+
 TEST(PositionConfig, EveryNumberKeyIsReadIntoItsMember) {
   const lfc::test::KeyValues want = {
       {"max_tilt_deg", 25}, {"min_thrust_ratio", 0.1}, {"max_thrust_ratio", 0.8}, {"min_vertical_accel_mps2", -3}};
@@ -199,11 +209,7 @@ TEST(PositionConfig, EveryNumberKeyIsReadIntoItsMember) {
 }
 
 TEST(PositionConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
-  lfc::test::expect_loading_refuses_each_key(PositionConfig::number_keys(),
-                                             [](const std::string& k, const std::string& v) { (void)load_position(k + ": " + v); });
-  lfc::test::expect_validation_refuses_each_key(
-      PositionConfig::number_keys(), default_gains().position,
-      [](const PositionConfig& c) { c.validate(lfc::Checker("position_controller")); }, "position_controller: ");
+  expect_each_key_refused(load_position, default_gains().position, "position_controller");
   EXPECT_EQ(error_of([] { (void)load_position("min_thrust_ratio: 0.4\nmax_thrust_ratio: 0.3\n"); }),
             "g.yaml:3: max_thrust_ratio: must be at least min_thrust_ratio (0.4)");
 }
@@ -214,11 +220,7 @@ TEST(AttitudeConfig, EveryNumberKeyIsReadIntoItsMember) {
 }
 
 TEST(AttitudeConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
-  lfc::test::expect_loading_refuses_each_key(AttitudeConfig::number_keys(),
-                                             [](const std::string& k, const std::string& v) { (void)load_attitude(k + ": " + v); });
-  lfc::test::expect_validation_refuses_each_key(
-      AttitudeConfig::number_keys(), default_gains().attitude,
-      [](const AttitudeConfig& c) { c.validate(lfc::Checker("attitude_controller")); }, "attitude_controller: ");
+  expect_each_key_refused(load_attitude, default_gains().attitude, "attitude_controller");
 }
 
 TEST(AttitudeController, TorqueSignsAndRateDamping) {
