@@ -3,6 +3,7 @@
 // (src/lfcd/threads/<thread>/*_stage.*) compute with: output mode, vehicle, gains, mission,
 // flight policy, descent, the CAN bus's health limits and the reference. No DDS, no thread
 // set-up: DaemonConfig (daemon_config.hpp) adds those, so the stages' library needs neither.
+// The sections' own structs (ReferenceConfig, CanConfig, ...) and parsers are in config.hpp.
 
 #include "lfc/guidance/trajectory.hpp"
 #include "lfc/lfcd/config.hpp"
@@ -10,12 +11,6 @@
 #include "lfc/scenario/scenario.hpp"
 
 namespace lfc::lfcd {
-
-struct ReferenceConfig {
-  double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
-  double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
-  double hover_filter_s = 1.0;     ///< time constant of the hover-thrust estimate
-};
 
 struct StageConfig {
   OutputMode output_mode = OutputMode::kAttitude;
