@@ -17,12 +17,16 @@ function(lfc_idl_library target)
     get_filename_component(rel_dir ${idl} DIRECTORY)
     get_filename_component(name ${idl} NAME_WE)
     set(out_dir ${LFC_IDL_GEN}/${rel_dir})
+    # fastddsgen preprocesses into <temp dir>/<name>.idl, /tmp by default: two builds on one
+    # machine (two worktrees, CI beside a developer) generating the same file at once read each
+    # other's half-written copy and emit empty types. Each file gets a temp folder of its own.
+    set(tmp_dir ${CMAKE_BINARY_DIR}/idl_tmp/${rel_dir}/${name})
     set(outputs ${out_dir}/${name}.cxx ${out_dir}/${name}.h
                 ${out_dir}/${name}PubSubTypes.cxx ${out_dir}/${name}PubSubTypes.h)
     add_custom_command(
       OUTPUT ${outputs}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-      COMMAND ${FASTDDSGEN} -replace -typeros2 -cs -I ${LFC_IDL_ROOT} -d ${out_dir} ${LFC_IDL_ROOT}/${idl}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir} ${tmp_dir}
+      COMMAND ${FASTDDSGEN} -replace -typeros2 -cs -t ${tmp_dir} -I ${LFC_IDL_ROOT} -d ${out_dir} ${LFC_IDL_ROOT}/${idl}
       DEPENDS ${LFC_IDL_ROOT}/${idl} ${all_idl}
       COMMENT "fastddsgen ${idl}"
       VERBATIM)
