@@ -31,6 +31,22 @@ lfc_guest_kernel_package() {
   apt-cache depends "$meta" 2>/dev/null | awk '/Depends: linux-image-[0-9]/ { print $2; exit }'
 }
 
+# lfc_guest_boot CACHE TIMEOUT CPUS MEM ROOT WORDS: boots the kernel and initramfs of CACHE (from
+# lfc_guest_prepare) under QEMU TCG with the folder ROOT as the guest's root over virtio-9p, and
+# WORDS after the console words on the kernel command line (lfc_init=SCRIPT: the guest's init, a
+# shell script inside ROOT). The serial console is stdout, with LF line ends. Returns QEMU's exit
+# status: 124 or 137 when TIMEOUT seconds ran out.
+lfc_guest_boot() {
+  local cache=$1 timeout_s=$2 cpus=$3 mem=$4 root=$5 words=$6
+  timeout --kill-after=10 "$timeout_s" qemu-system-x86_64 -accel tcg,thread=multi -cpu max -smp "$cpus" -m "$mem" \
+    -display none -vga none -serial stdio -monitor none -no-reboot -nic none \
+    -kernel "$cache/vmlinuz" -initrd "$cache/initrd.img" \
+    -virtfs "local,path=$root,mount_tag=hostroot,security_model=passthrough,multidevs=remap,id=hostroot" \
+    -append "console=ttyS0 quiet loglevel=0 panic=-1 $words" \
+    </dev/null | sed -u -e 's/\r$//' -e '/sysrq: Power Off/d'
+  return "${PIPESTATUS[0]}"
+}
+
 # _lfc_guest_resolve generic|rt: sets LFC_GUEST_PKG and LFC_GUEST_VERSION from apt's lists.
 _lfc_guest_resolve() {
   LFC_GUEST_PKG=$(lfc_guest_kernel_package "$1") || return 1

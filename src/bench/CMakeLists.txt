@@ -22,6 +22,5 @@ if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can)
   )
   target_link_libraries(lfc-bench PRIVATE lfc::bench_core lfc::rt lfc::dds lfc::can lfc::common lfc::rt_alloc_guard
                                           Threads::Threads)
-  target_compile_definitions(lfc-bench PRIVATE LFC_BENCH_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/lfcd.yaml")
   lfc_target_warnings(lfc-bench)
 endif()

@@ -66,7 +66,7 @@ const char* const kUsage =
     "  --load             stress-ng loads every CPU and the disk during the run\n"
     "  --json FILE        write the results as JSON\n"
     "  --config FILE      lfcd configuration giving domain, QoS file and thread priorities\n"
-    "                     (default: the source tree's config/lfcd.yaml)\n"
+    "                     (default: config/lfcd.yaml, as lfcd's --config)\n"
     "  --domain D         DDS domain instead of the config's (0..232)\n"
     "  --can-period-us U  interval of the CAN loop probe (default 2500: 400 Hz motors output)\n"
     "  --daemon PATH      also run stage B through this lfcd binary; rounds get a fourth slice\n"
@@ -81,7 +81,7 @@ struct Options {
   std::int64_t slice_ms = 1000;
   bool load = false;
   std::string json_file;
-  std::string config_file = LFC_BENCH_DEFAULT_CONFIG;
+  std::string config_file = "config/lfcd.yaml";  // as lfcd: no path into the source tree is compiled in
   std::optional<int> domain;
   std::int64_t can_period_us = 2500;
   std::string daemon;

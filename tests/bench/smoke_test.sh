@@ -10,21 +10,22 @@ out=$2
 daemon=${3:-}
 backend=${4:-auto}
 rm -f "$out"
+config="$(dirname "$0")/../../config/lfcd.yaml"  # the checkout's (the default is config/lfcd.yaml in the working folder)
 # Domains of their own, so concurrent DDS tests (and the other smoke run) do not see our
 # traffic: 97 for the hop without lfcd; with lfcd, 99 for the hop and 98 for lfcd itself (a copy
 # of config/lfcd.yaml with dds.domain_id changed).
 if [ -n "$daemon" ]; then
   daemon_config="$out.lfcd.yaml"
   sed -e 's/^  domain_id: 0$/  domain_id: 98/' -e 's/^  interface: vcan0 /  interface: mcast:216 /' \
-    "$(dirname "$0")/../../config/lfcd.yaml" > "$daemon_config.mcast"
+    "$config" > "$daemon_config.mcast"
   grep -q '^  domain_id: 98$' "$daemon_config.mcast" || { echo "smoke_test: could not set dds.domain_id in $daemon_config"; exit 1; }
   grep -q '^  interface: mcast:216 ' "$daemon_config.mcast" || { echo "smoke_test: could not set can.interface"; exit 1; }
   if [ "$backend" = mcast ]; then mv "$daemon_config.mcast" "$daemon_config"; else
     sed 's/^  interface: mcast:216 /  interface: vcan0 /' "$daemon_config.mcast" > "$daemon_config"; rm -f "$daemon_config.mcast"; fi
-  "$bench" --duration-s 4 --slice-ms 500 --domain 99 --daemon "$daemon" --daemon-config "$daemon_config" \
+  "$bench" --config "$config" --duration-s 4 --slice-ms 500 --domain 99 --daemon "$daemon" --daemon-config "$daemon_config" \
     --can-backend "$([ "$backend" = mcast ] && echo socketcan || echo "$backend")" --json "$out"
 else
-  "$bench" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
+  "$bench" --config "$config" --duration-s 3 --slice-ms 500 --domain 97 --json "$out"
 fi
 command -v jq >/dev/null || { echo "smoke_test: jq is required (scripts/packages.txt)"; exit 1; }
 fail=0
