@@ -81,17 +81,23 @@ for set in CapEff CapPrm CapAmb CapBnd; do
   v=$(awk -v s="$set:" '$1 == s { print $2 }' "/proc/$pid/status")
   [ "$v" = 0000000000804000 ] && ok "$set = CAP_SYS_NICE CAP_IPC_LOCK" || bad "$set is $v, not 0000000000804000 (CAP_SYS_NICE CAP_IPC_LOCK)"
 done
+# One pass over lfcd's threads with shell built-ins only (a fork costs much in the emulated guest).
+declare -A policy prio
+for task in /proc/"$pid"/task/*; do
+  read -r comm < "$task/comm" || continue
+  read -r stat < "$task/stat" || continue
+  # The fields after "(comm) " start at field 3: rt_priority (field 40) and policy (41).
+  read -r -a f <<<"${stat##*) }"
+  policy[$comm]=${f[38]} prio[$comm]=${f[37]}
+done
 for t in lfc-mocap lfc-ref lfc-pos lfc-can; do
-  found=
-  for task in /proc/"$pid"/task/*; do
-    [ "$(cat "$task/comm" 2>/dev/null)" = "$t" ] || continue
-    found=1
-    # stat fields after "(comm) ": field 3 onwards; rt_priority is field 40, policy 41.
-    read -r -a f <<<"$(sed 's/^.*) //' "$task/stat")"
-    [ "${f[38]}" -gt 0 ] && [ "${f[39]}" = 1 ] && ok "thread $t: SCHED_FIFO priority ${f[38]}" ||
-      bad "thread $t: policy ${f[39]} priority ${f[38]} (SCHED_FIFO is 1)"
-  done
-  [ -n "$found" ] || bad "lfcd has no thread named $t"
+  if [ -z "${policy[$t]+x}" ]; then
+    bad "lfcd has no thread named $t"
+  elif [ "${policy[$t]}" = 1 ] && [ "${prio[$t]}" -gt 0 ]; then
+    ok "thread $t: SCHED_FIFO priority ${prio[$t]}"
+  else
+    bad "thread $t: policy ${policy[$t]} priority ${prio[$t]} (SCHED_FIFO is 1)"
+  fi
 done
 lck=$(awk '/^VmLck:/ { print $2 }' "/proc/$pid/status")
 [ "${lck:-0}" -gt 0 ] && ok "memory locked: VmLck $lck kB" || bad "VmLck is ${lck:-?} kB: mlockall did not take"
@@ -109,6 +115,9 @@ case "$wd_us" in *ms) wd_ms=${wd_us%ms} ;; *s) wd_ms=$(( ${wd_us%s} * 1000 )) ;;
 restarts0=$(show NRestarts)
 t_stop=$(date +%s%6N)
 kill -STOP "$pid"
+# Quiet until the watchdog must have fired: polling systemctl meanwhile keeps PID 1 busy in the
+# emulated guest and delays its timer.
+sleep $(( wd_ms / 1000 + 2 ))
 restarted() { [ "$(show NRestarts)" -gt "$restarts0" ] && [ "$(show SubState)" = running ] && [ "$(show MainPID)" != "$pid" ]; }
 if wait_for 90 restarted; then
   ok "restarted: active (running) again, main PID $(show MainPID), $(( ($(date +%s%6N) - t_stop) / 1000 )) ms after SIGSTOP"
@@ -116,9 +125,9 @@ else
   bad "not restarted 90 s after SIGSTOP: $(show ActiveState)/$(show SubState), NRestarts $(show NRestarts)"
   kill -CONT "$pid" 2>/dev/null
 fi
-# When systemd's watchdog fired, from the journal's own time stamp (polling systemctl in the
-# emulated guest would add its own latency): at most WatchdogSec after the SIGSTOP, as the last
-# WATCHDOG=1 came at most then; 250 ms on top for timer slack in the guest.
+# When systemd's watchdog fired, from the journal's time stamp of its message: at most
+# WatchdogSec after the SIGSTOP, as the last WATCHDOG=1 came at most then (lfcd sends one every
+# WatchdogSec/2); 250 ms on top for the emulated guest's timer and journal latency.
 wd_line=$(journalctl -u lfcd -o json --no-pager | grep -m1 '"MESSAGE":"[^"]*Watchdog timeout')
 t_wd=$(sed -n 's/.*"__REALTIME_TIMESTAMP":"\([0-9]*\)".*/\1/p' <<<"$wd_line")
 if [ -z "$t_wd" ]; then
