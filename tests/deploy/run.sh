@@ -14,6 +14,7 @@
 #
 #   LFC_DEPLOY_CACHE    the cache (default /var/cache/lfc/deploy): root-<hash>/ and run/
 #   LFC_GUEST_KERNEL    rt (default) or generic
+#   LFC_DEPLOY_TIMEOUT  seconds the guest may run (default 600)
 set -uo pipefail
 build=$(cd "${1:?usage: tests/deploy/run.sh BUILD_DIR}" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
