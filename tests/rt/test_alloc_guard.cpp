@@ -71,6 +71,7 @@ TEST_F(AllocGuardTest, QuietOutsideSectionsAndBeforeArming) {
   guard::arm();
   allocate_with_new(64);  // armed, but not in an RT section
   std::vector<int> v(1000, 1);
+  g_sink = v.data();  // used, so Clang does not elide the vector's allocation as it may an unused one
   const auto c = guard::counters();
   EXPECT_EQ(c.violations, 0u);
   EXPECT_GE(c.allocations, 3u);  // they were all counted as allocations
