@@ -127,14 +127,19 @@ else
 fi
 # When systemd's watchdog fired, from the journal's time stamp of its message: at most
 # WatchdogSec after the SIGSTOP, as the last WATCHDOG=1 came at most then (lfcd sends one every
-# WatchdogSec/2); 250 ms on top for the emulated guest's timer and journal latency.
+# WatchdogSec/2); 500 ms on top for the emulated guest's timer latency (1.92-2.19 s measured with
+# WatchdogSec=2s: lfcd pings often enough that the timer runs out about WatchdogSec after it stops).
 wd_line=$(journalctl -u lfcd -o json --no-pager | grep -m1 '"MESSAGE":"[^"]*Watchdog timeout')
-t_wd=$(sed -n 's/.*"__REALTIME_TIMESTAMP":"\([0-9]*\)".*/\1/p' <<<"$wd_line")
+# _SOURCE_REALTIME_TIMESTAMP: when the kernel took systemd's message in (journald may read it
+# later in the emulated guest); __REALTIME_TIMESTAMP, journald's own, where it is missing.
+t_wd=$(sed -n 's/.*"_SOURCE_REALTIME_TIMESTAMP":"\([0-9]*\)".*/\1/p' <<<"$wd_line")
+[ -n "$t_wd" ] || t_wd=$(sed -n 's/.*"__REALTIME_TIMESTAMP":"\([0-9]*\)".*/\1/p' <<<"$wd_line")
 if [ -z "$t_wd" ]; then
   bad "journalctl -u lfcd has no 'Watchdog timeout' message from systemd"
 else
   dt=$(( (t_wd - t_stop) / 1000 ))
-  [ "$dt" -ge 0 ] && [ "$dt" -le $(( wd_ms + 250 )) ] && ok "SIGSTOP: systemd's watchdog fired after $dt ms (WatchdogSec $wd_us)" ||
+  say "watchdog message: $(grep -o '"_\?_\?[A-Z_]*REALTIME_TIMESTAMP":"[0-9]*"' <<<"$wd_line" | tr '\n' ' ')SIGSTOP at $t_stop"
+  [ "$dt" -ge 0 ] && [ "$dt" -le $(( wd_ms + 500 )) ] && ok "SIGSTOP: systemd's watchdog fired after $dt ms (WatchdogSec $wd_us)" ||
     bad "SIGSTOP: systemd's watchdog fired $dt ms after it (WatchdogSec $wd_us)"
 fi
 
