@@ -39,7 +39,7 @@ enable_testing()
 
 # Components, in dependency order. A developer working on a few components can configure with
 # -DLFC_COMPONENTS="common;model" to build only those (and must list their dependencies).
-set(LFC_ALL_COMPONENTS common model control guidance scenario rt can mocap dds topic flight lfcd sim bench)
+set(LFC_ALL_COMPONENTS common model control guidance scenario rt can mocap mcap dds topic flight lfcd sim bench)
 set(LFC_COMPONENTS "all" CACHE STRING "Components to build ('all' or a list)")
 if(LFC_COMPONENTS STREQUAL "all")
   set(LFC_COMPONENTS ${LFC_ALL_COMPONENTS})

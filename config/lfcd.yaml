@@ -142,6 +142,20 @@ telemetry:
   stage_stamps_file: ""       # "" = off; else per-stage stamps (ns) of every mocap sample that drove
                               # a CAN command, for lfc-bench; lfcd --stage-stamps FILE overrides it
 
+# The onboard flight log (docs/dds.md "Onboard flight logs"): one MCAP per flight, rosbag2's ros2
+# profile, zstd chunks; every topic lfcd publishes at full rate, the mocap, commands and obstacles
+# it takes, written by a non-RT thread. A full disk or an unwritable folder stops the logging with
+# a warning, never the daemon.
+logging:
+  enabled: true
+  folder: /var/log/lfc        # <UTC start>_<vehicle>[_partN].mcap; created when missing
+  pre_arm_s: 5                # what came before arming (kept in memory), 0..600
+  post_disarm_s: 5            # logged on after disarming, 0..600; arming again meanwhile continues the file
+  max_file_mb: 1024           # a file reaching this is closed, 1..1e6
+  rotate: true                # true: the flight goes on in the next part; false: logging stops there
+  keep_files: 100             # the oldest logs in the folder beyond this many are deleted; 0 keeps all
+  min_free_mb: 200            # less free space than this: no new file, a warning
+
 # DDS (lfc/dds/config.hpp): domain, QoS profile file, topic names, the mocap input chain.
 dds:
   domain_id: 0

@@ -158,8 +158,20 @@ fdds::DataWriterQos Participant::writer_qos(QosClass c) const {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+SampleTap::EndpointQos endpoint_qos(const fdds::ReliabilityQosPolicy& r, const fdds::DurabilityQosPolicy& d,
+                                    const fdds::HistoryQosPolicy& h) {
+  SampleTap::EndpointQos e;
+  e.reliable = r.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.transient_local = d.kind != fdds::VOLATILE_DURABILITY_QOS;
+  e.keep_last_depth = h.kind == fdds::KEEP_LAST_HISTORY_QOS ? static_cast<std::uint32_t>(h.depth) : 0;
+  return e;
+}
+}  // namespace
+
 WriterBase::WriterBase(Participant& p, const std::string& topic, fdds::TopicDataType* type, QosClass qos)
     : participant_(p), topic_name_(topic) {
+  const std::string type_name = type->getName();  // p.topic() may discard `type`
   fdds::Topic* t = p.topic(topic, type);
   fdds::StatusMask mask = fdds::StatusMask::publication_matched();
   mask << fdds::StatusMask::offered_incompatible_qos();
@@ -169,14 +181,36 @@ WriterBase::WriterBase(Participant& p, const std::string& topic, fdds::TopicData
   if (!writer_) {
     throw DdsError("DDS writer for " + topic + " with profile " + writer_profile(qos) + " could not be created");
   }
+  if (p.tap() != nullptr) {
+    tap_id_ = p.tap()->attach(topic, type_name, true, endpoint_qos(q.reliability(), q.durability(), q.history()));
+    if (tap_id_ >= 0) tap_ = p.tap();
+  }
+  const std::lock_guard<std::mutex> lock(p.mutex_);
+  p.writers_.push_back(this);
 }
 
 WriterBase::~WriterBase() {
+  {
+    const std::lock_guard<std::mutex> lock(participant_.mutex_);
+    std::erase(participant_.writers_, this);
+  }
   writer_->set_listener(nullptr);
   participant_.publisher()->delete_datawriter(writer_);
 }
 
-bool WriterBase::write_untyped(void* sample) noexcept { return writer_->write(sample); }
+bool WriterBase::write_untyped(void* sample) noexcept {
+  if (!writer_->write(sample)) return false;
+  published_.fetch_add(1, std::memory_order_relaxed);
+  if (tap_ != nullptr) tap_->on_sample(tap_id_, sample);
+  return true;
+}
+
+std::map<std::string, std::uint64_t> Participant::published_counts() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::string, std::uint64_t> out;
+  for (const WriterBase* w : writers_) out[w->topic_name()] += w->published();
+  return out;
+}
 
 bool WriterBase::wait_for_readers(int count, int timeout_ms) const noexcept {
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -199,6 +233,7 @@ void WriterBase::on_offered_incompatible_qos(fdds::DataWriter*, const fdds::Offe
 ReaderBase::ReaderBase(Participant& p, const std::string& topic, fdds::TopicDataType* type, QosClass qos,
                        const fdds::DataReaderQos* override_qos)
     : participant_(p), topic_name_(topic) {
+  const std::string type_name = type->getName();  // p.topic() may discard `type`
   fdds::Topic* t = p.topic(topic, type);
   fdds::DataReaderQos q = override_qos ? *override_qos : p.reader_qos(qos);
   if (p.secure()) q.data_sharing().off();
@@ -209,6 +244,10 @@ ReaderBase::ReaderBase(Participant& p, const std::string& topic, fdds::TopicData
   if (!reader_) {
     throw DdsError("DDS reader for " + topic + " with profile " + reader_profile(qos) + " could not be created");
   }
+  if (p.tap() != nullptr) {
+    tap_id_ = p.tap()->attach(topic, type_name, false, endpoint_qos(q.reliability(), q.durability(), q.history()));
+    if (tap_id_ >= 0) tap_ = p.tap();
+  }
 }
 
 ReaderBase::~ReaderBase() {
@@ -217,7 +256,9 @@ ReaderBase::~ReaderBase() {
 }
 
 bool ReaderBase::take_untyped(void* sample, fdds::SampleInfo& info) noexcept {
-  return reader_->take_next_sample(sample, &info) == RC::RETCODE_OK && info.valid_data;
+  if (reader_->take_next_sample(sample, &info) != RC::RETCODE_OK || !info.valid_data) return false;
+  if (tap_ != nullptr) tap_->on_sample(tap_id_, sample);
+  return true;
 }
 
 void ReaderBase::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) {

@@ -30,7 +30,9 @@ if(TARGET lfc::can AND TARGET lfc::scenario AND TARGET lfc::dds)
 endif()
 
 # The daemon: its threads (src/lfcd/threads/<stage>/), its non-RT I/O (src/lfcd/io/), the 10 Hz
-# supervisor and the run's statistics (src/lfcd/supervisor/) and the composition root (main.cpp). Needs every I/O component.
+# supervisor and the run's statistics (src/lfcd/supervisor/), the onboard flight logger
+# (src/lfcd/logger/: lfc::mcap, not the tools' lfc::dds_tools) and the composition root
+# (main.cpp). Needs every I/O component.
 if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenario)
   add_library(lfc_lfcd
     daemon_config.cpp
@@ -44,11 +46,12 @@ if(TARGET lfc::rt AND TARGET lfc::dds AND TARGET lfc::can AND TARGET lfc::scenar
     io/telemetry.cpp
     supervisor/supervisor.cpp
     supervisor/run_stats.cpp
+    logger/flight_logger.cpp
   )
   add_library(lfc::lfcd ALIAS lfc_lfcd)
   target_include_directories(lfc_lfcd PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(lfc_lfcd PUBLIC lfc::lfcd_core lfc::lfcd_stages lfc::rt lfc::dds lfc::can lfc::scenario lfc::control
-                                        lfc::guidance lfc::model spdlog::spdlog Threads::Threads)
+                                        lfc::guidance lfc::model lfc::mcap lfc::msg_idl spdlog::spdlog Threads::Threads)
   lfc_target_warnings(lfc_lfcd)
 
   add_executable(lfcd main.cpp)

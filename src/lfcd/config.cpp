@@ -158,4 +158,27 @@ TelemetryConfig telemetry_config_from_section(const Section& s) {
   return c;
 }
 
+const std::array<config::NumberKey<LoggingConfig>, 5>& LoggingConfig::number_keys() {
+  static const std::array<config::NumberKey<LoggingConfig>, 5> keys{{
+      {"pre_arm_s", &LoggingConfig::pre_arm_s, Range{0, 600}},
+      {"post_disarm_s", &LoggingConfig::post_disarm_s, Range{0, 600}},
+      {"max_file_mb", &LoggingConfig::max_file_mb, Range{1, 1e6}},
+      {"keep_files", &LoggingConfig::keep_files, Range{0, 1e6}},
+      {"min_free_mb", &LoggingConfig::min_free_mb, Range{0, 1e6}},
+  }};
+  return keys;
+}
+
+LoggingConfig logging_config_from_section(const Section& s) {
+  LoggingConfig c;
+  c.enabled = s.choice("enabled", "true", {"true", "false"}) == "true";
+  c.folder = s.text("folder", c.folder);
+  if (c.folder.empty()) throw s.error("folder", "must name a folder (logging.enabled: false turns the log off)");
+  config::read_numbers(s, c, LoggingConfig::number_keys());
+  if (c.keep_files != static_cast<double>(static_cast<long>(c.keep_files))) throw s.error("keep_files", "must be an integer");
+  c.rotate = s.choice("rotate", "true", {"true", "false"}) == "true";
+  s.finish();
+  return c;
+}
+
 }  // namespace lfc::lfcd

@@ -68,6 +68,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
                                                    std::to_string(static_cast<int>(c.flight.ahrs_late_ms)) + ")");
   }
   c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
+  c.logging = root.has("logging") ? logging_config_from_section(root.section("logging")) : LoggingConfig{};
   if (root.has("reference")) {
     const Section r = root.section("reference");
     c.reference.takeoff_speed_mps = r.number("takeoff_speed_mps", c.reference.takeoff_speed_mps, Range{0.05, 3});

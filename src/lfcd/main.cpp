@@ -35,6 +35,7 @@
 #include "lfc/rt/thread.hpp"
 #include "io/command_io.hpp"
 #include "io/telemetry.hpp"
+#include "logger/flight_logger.hpp"
 #include "supervisor/run_stats.hpp"
 #include "supervisor/supervisor.hpp"
 #include "threads/can_interface/can_interface.hpp"
@@ -203,7 +204,10 @@ int run(int argc, char** argv) {
   node_cfg.command_priority = cfg.can.command_priority;
   can::DroneCanNode node(*transport, node_cfg);
   dds::load_qos_profiles(cfg.dds.qos_file);
+  // The onboard log taps every endpoint made on the participant from here on.
+  FlightLogger flight_logger(cfg, reference);
   dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file, nullptr, cfg.dds.enclave);
+  participant.set_tap(&flight_logger);
   dds::MocapReader mocap_reader(participant, cfg.dds.topics.mocap_pose, cfg.dds.mocap);
 
   // The four stages and their threads.
@@ -231,6 +235,7 @@ int run(int argc, char** argv) {
   mocap_thread.start();
   command_io.start();
   telemetry.start();
+  flight_logger.start();
   const rt::RtPrivilegeReport privileges = rt::rt_privilege_report();
   spdlog::info("threads up: SCHED_FIFO {}, memory locked {}, alloc guard {}", privileges.fifo_refused ? "refused" : "ok",
                privileges.memory_locked ? "yes" : "no", rt::alloc_guard::installed() ? "installed" : "absent");
@@ -268,6 +273,7 @@ int run(int argc, char** argv) {
   telemetry.stop();
   command_io.stop();
   command_io.log_obstacle_summary();
+  flight_logger.stop();  // after every producer: the last mode and acks are in the file
   MissionMetrics mm;
   (void)metrics.read(mm);
   ReferenceState last;
@@ -298,6 +304,8 @@ int run(int argc, char** argv) {
     rs.commands_sent = can_if.commands_sent();
     rs.stop_commands_sent = can_if.stops_sent();
     rs.run_s = static_cast<double>(mono_now_ns() - supervisor_loop.start_ns()) * 1e-9;
+    rs.published = participant.published_counts();
+    rs.onboard_log = flight_logger.summary();
     const dds::ObstacleInput& oi = command_io.obstacles();
     rs.obstacles.source = dds::to_string(oi.config().source);
     rs.obstacles.arrays_accepted = oi.accepted_arrays();

@@ -91,4 +91,13 @@ std::vector<std::string> Discovery::inconsistent_topics() const {
   return inconsistent_;
 }
 
+std::vector<Endpoint> Discovery::writers_of(const std::string& topic) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<Endpoint> out;
+  for (const auto& [guid, e] : endpoints_) {
+    if (e.writer && e.topic == topic) out.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace lfc::dds::tool

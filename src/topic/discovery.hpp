@@ -44,6 +44,8 @@ class Discovery : public fdds::DomainParticipantListener {
   /// Waits until a writer of `topic` is seen or timeout_s passes.
   bool wait_for_writer(const std::string& topic, double timeout_s) const;
   [[nodiscard]] std::vector<std::string> inconsistent_topics() const;
+  /// Every remote writer of `topic` seen now (for the QoS each offers).
+  [[nodiscard]] std::vector<Endpoint> writers_of(const std::string& topic) const;
 
  private:
   mutable std::mutex mutex_;

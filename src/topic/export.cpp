@@ -1,4 +1,6 @@
-// lfc-topic export: one CSV per topic of an MCAP file.
+// lfc-topic export: one CSV per topic of an MCAP file (a recording or an onboard flight log:
+// stored or zstd chunks alike), and the file's Metadata records as metadata.json.
+#include "lfc/common/json.hpp"
 #include "topic.hpp"
 
 namespace lfc::topic {
@@ -8,7 +10,7 @@ int cmd_export(Args& a) {
   const std::string dir = a.text("--csv", "");
   if (dir.empty()) throw UsageError("export needs --csv DIR");
   a.rest();
-  const McapFile f = read_mcap(file);
+  const mcap::File f = mcap::read(file);
   fs::create_directories(dir);
   int written = 0;
   for (const auto& [id, ch] : f.channels) {
@@ -39,7 +41,11 @@ int cmd_export(Args& a) {
       }
       rows.emplace_back(m.log_time_ns, std::move(row));
     }
-    const fs::path path = fs::path(dir) / (sanitize(ch.topic) + ".csv");
+    // "/lfc/odom" (ROS name, as recorded now) and "rt/lfc/odom" (older files) -> lfc_odom.csv
+    std::string name = ch.topic;
+    if (name.rfind("rt/", 0) == 0) name = name.substr(3);
+    if (name.rfind('/', 0) == 0) name = name.substr(1);
+    const fs::path path = fs::path(dir) / (sanitize(name) + ".csv");
     std::ofstream csv(path);
     if (!csv) throw std::runtime_error(path.string() + ": cannot write");
     csv << "log_time_ns";
@@ -56,6 +62,19 @@ int cmd_export(Args& a) {
     std::fprintf(stderr, "%s: %zu rows%s -> %s\n", ch.topic.c_str(), rows.size(),
                  bad ? (" (" + std::to_string(bad) + " undecodable skipped)").c_str() : "", path.string().c_str());
     ++written;
+  }
+  if (!f.metadata.empty()) {
+    json::Json doc = json::Json::object();
+    for (const auto& m : f.metadata) {
+      json::Json entries = json::Json::object();
+      for (const auto& [k, v] : m.entries) entries[k] = v;
+      doc[m.name] = entries;
+    }
+    const fs::path path = fs::path(dir) / "metadata.json";
+    std::ofstream out(path);
+    out << json::dump(doc, 2) << '\n';
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+    std::fprintf(stderr, "metadata: %zu record(s) -> %s\n", f.metadata.size(), path.string().c_str());
   }
   return written > 0 ? kOk : kFailed;
 }

@@ -9,7 +9,8 @@
 #include "lfc/dds/config.hpp"
 #include "lfc/dds/conversions.hpp"
 #include "lfc/dds/entities.hpp"
-#include "lfc/dds/mcap.hpp"
+#include "lfc/mcap/mcap.hpp"
+#include "lfc/mcap/ros2.hpp"
 #include "lfc/dds/security.hpp"
 #include "lfc/dds/type_registry.hpp"
 

@@ -394,37 +394,6 @@ TypeInfo make_info(const char* ros_name) {
   return t;
 }
 
-std::vector<std::string> includes_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto a = line.find("#include \"");
-    if (a != 0) continue;
-    const auto b = line.find('"', 10);
-    if (b != std::string::npos) out.push_back(line.substr(10, b - 10));
-  }
-  return out;
-}
-
-const std::string* idl_text_for(const std::string& path) {
-  for (const auto& f : idl_files()) {
-    if (f.path == path) return &f.text;
-  }
-  return nullptr;
-}
-
-void collect_deps(const std::string& path, std::vector<std::string>& order, std::set<std::string>& seen) {
-  const std::string* text = idl_text_for(path);
-  if (!text) return;
-  for (const auto& inc : includes_of(*text)) {
-    if (seen.insert(inc).second) {
-      order.push_back(inc);
-      collect_deps(inc, order, seen);
-    }
-  }
-}
-
 }  // namespace
 
 const std::vector<TypeInfo>& all_types() {
@@ -474,38 +443,7 @@ const TypeInfo* find_type_by_ros_name(std::string_view ros_name) {
   return nullptr;
 }
 
-namespace {
-
-/// The IDL text without #include lines: the dependencies follow in the schema itself.
-std::string without_includes(const std::string& text) {
-  std::string out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("#include", 0) == 0) continue;
-    out += line;
-    out += '\n';
-  }
-  return out;
-}
-
-}  // namespace
-
-std::string ros2idl_schema(const TypeInfo& t) {
-  const std::string* own = idl_text_for(t.idl_path);
-  if (!own) return {};
-  std::string out = without_includes(*own);
-  std::vector<std::string> deps;
-  std::set<std::string> seen{t.idl_path};
-  collect_deps(t.idl_path, deps, seen);
-  for (const auto& d : deps) {
-    out += "\n================================================================================\nIDL: ";
-    out += d.substr(0, d.size() - 4);  // without ".idl"
-    out += '\n';
-    out += without_includes(*idl_text_for(d));
-  }
-  return out;
-}
+std::string ros2idl_schema(const TypeInfo& t) { return ros2idl_schema(t.ros_name); }
 
 OwnedSample::OwnedSample(const TypeInfo& t) : info_(t), type_(t.make_type()), data_(type_->createData()) {}
 

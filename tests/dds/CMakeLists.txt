@@ -1,7 +1,7 @@
 lfc_test(test_msgs_pubsub SOURCES test_msgs_pubsub.cpp asan_options.cpp LIBS lfc::msgs)
 
 # Pure cores, no DDS traffic.
-lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_mcap.cpp test_dds_config.cpp
+lfc_test(test_dds_adapter SOURCES test_command_validator.cpp test_conversions.cpp test_dds_config.cpp
          test_replay_guard.cpp LIBS lfc::dds_tools)
 
 # DDS Security enclaves made by scripts/lfc-keystore (openssl in a shell), checked and refused.
@@ -17,5 +17,6 @@ foreach(t test_dds_pubsub test_mocap_reader test_lfc_topic)
   add_dependencies(${t} lfc-topic)
   target_compile_definitions(${t} PRIVATE
     LFC_TOPIC_BIN="$<TARGET_FILE:lfc-topic>"
-    LFC_MCAP_READER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/mcap-reader")
+    LFC_MCAP_READER_DIR="${PROJECT_SOURCE_DIR}/tests/mcap/mcap-reader")
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/mcap)  # mcap_core.hpp
 endforeach()

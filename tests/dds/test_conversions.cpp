@@ -181,6 +181,7 @@ TEST(TypeRegistry, EveryTypeHasItsIdlSchemaWithDependencies) {
     EXPECT_EQ(schema.find("#include"), std::string::npos) << t.ros_name;
   }
   const std::string odom = ros2idl_schema(*find_type_by_ros_name("nav_msgs/msg/Odometry"));
+  EXPECT_EQ(odom.rfind(std::string(80, '=') + "\nIDL: nav_msgs/msg/Odometry\n", 0), 0u) << "the root's delimiter first";
   for (const char* dep : {"IDL: std_msgs/msg/Header\n", "IDL: builtin_interfaces/msg/Time\n", "IDL: geometry_msgs/msg/Twist\n",
                           "IDL: geometry_msgs/msg/Vector3\n", "IDL: geometry_msgs/msg/Quaternion\n"}) {
     EXPECT_NE(odom.find(dep), std::string::npos) << dep;

@@ -5,9 +5,10 @@
 #include "lfc/common/clock.hpp"
 #include "lfc/dds/command_subscriber.hpp"
 #include "lfc/dds/config.hpp"
-#include "lfc/dds/mcap.hpp"
+#include "lfc/mcap/mcap.hpp"
 #include "lfc/dds/mocap_reader.hpp"
 #include "lfc/dds/type_registry.hpp"
+#include "mcap_core.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -213,7 +214,7 @@ TEST(LfcTopic, RecordWritesMcapThatMcapCoreReadsBackAndExportWritesCsv) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
 
   // Our reader: what was written.
-  const McapFile f = read_mcap(file);
+  const mcap::File f = mcap::read(file);
   ASSERT_EQ(f.channels.size(), 3u);
   ASSERT_EQ(f.schemas.size(), 3u);
   std::map<std::uint16_t, std::size_t> ours;
@@ -221,52 +222,56 @@ TEST(LfcTopic, RecordWritesMcapThatMcapCoreReadsBackAndExportWritesCsv) {
   ASSERT_EQ(ours.size(), 3u) << "every topic recorded something";
 
   // The independent reader: @mcap/core on Node.js.
-  const std::string reader_dir = LFC_MCAP_READER_DIR;
-  if (!fs::exists(fs::path(reader_dir) / "node_modules" / "@mcap" / "core")) {
-    const auto ci = run("cd " + reader_dir + " && npm ci --no-audit --no-fund");
-    ASSERT_EQ(ci.exit_code, 0) << "npm ci in " << reader_dir << " failed:\n" << ci.out;
-  }
-  const auto node = run("node " + reader_dir + "/read.mjs " + file);
+  const mcap::test::Facts node = mcap::test::mcap_core_read(file);
   ASSERT_EQ(node.exit_code, 0) << node.out;
   std::map<std::uint16_t, std::size_t> theirs;
   std::map<std::uint16_t, std::size_t> cdr;
   std::set<std::string> schemas;
   std::set<std::string> topics;
-  for (const auto& l : lines_of(node.out)) {
-    std::istringstream in(l);
-    std::string what;
-    in >> what;
+  std::set<std::string> dds_topics;
+  for (const auto& w : node.lines) {
+    ASSERT_FALSE(w.empty()) << node.out;
+    const std::string& what = w[0];
     if (what == "count" || what == "cdr") {
-      unsigned id = 0;
-      std::size_t n = 0;
-      in >> id >> n;
-      (what == "count" ? theirs : cdr)[static_cast<std::uint16_t>(id)] = n;
+      (what == "count" ? theirs : cdr)[static_cast<std::uint16_t>(std::stoi(w[1]))] = std::stoul(w[2]);
     } else if (what == "schema") {
-      std::string id, name, enc, bytes, has_struct;
-      in >> id >> name >> enc >> bytes >> has_struct;
-      EXPECT_EQ(enc, "ros2idl");
-      EXPECT_EQ(has_struct, "true") << name;
-      schemas.insert(name);
+      EXPECT_EQ(w[3], "ros2idl");
+      EXPECT_EQ(w[5], "true") << w[2];
+      EXPECT_EQ(w[6], "true") << w[2] << ": rosbag2's delimiter before the root definition";
+      schemas.insert(w[2]);
     } else if (what == "channel") {
-      std::string id, topic, schema, enc;
-      in >> id >> topic >> schema >> enc;
-      EXPECT_EQ(enc, "cdr");
-      topics.insert(topic);
+      EXPECT_EQ(w[4], "cdr");
+      topics.insert(w[2]);
+    } else if (what == "channel_meta") {
+      dds_topics.insert(w[2]);
+      EXPECT_EQ(w[3], "yaml") << "offered_qos_profiles on every channel";
+      EXPECT_EQ(w[4], "1") << "one profile: one writer";
+    } else if (what == "header") {
+      EXPECT_EQ(w[1], "ros2");
+    } else if (what == "metadata") {
+      EXPECT_EQ(w[1], "lfc");
+      EXPECT_NE(node.out.find("version="), std::string::npos);
+      EXPECT_NE(node.out.find("vehicle=lfc"), std::string::npos);
     } else {
-      EXPECT_TRUE(what == "header" || what == "stats" || what == "done") << l;
+      EXPECT_TRUE(what == "stats" || what == "chunks" || what == "indexed" || what == "indexed_count" || what == "done")
+          << node.out;
     }
   }
+  EXPECT_EQ(node.all("indexed").size(), 1u) << "opened through its indexes";
   EXPECT_EQ(theirs, ours);
   EXPECT_EQ(cdr, ours) << "every payload starts with a CDR encapsulation header";
   EXPECT_EQ(schemas, (std::set<std::string>{"geometry_msgs/msg/PoseStamped", "lfc_msgs/msg/Health", "nav_msgs/msg/Odometry"}));
-  EXPECT_EQ(topics, (std::set<std::string>{"rt/lfc_test/rec/pose", "rt/lfc_test/rec/health", "rt/lfc_test/rec/odom"}));
+  EXPECT_EQ(topics, (std::set<std::string>{"/lfc_test/rec/pose", "/lfc_test/rec/health", "/lfc_test/rec/odom"}))
+      << "ROS names";
+  EXPECT_EQ(dds_topics, (std::set<std::string>{"rt/lfc_test/rec/pose", "rt/lfc_test/rec/health", "rt/lfc_test/rec/odom"}))
+      << "the DDS names in the channel metadata";
 
   // Export: one CSV per topic, one row per message.
   const auto e = run(std::string(LFC_TOPIC_BIN) + " export " + file + " --csv " + (dir / "csv").string());
   ASSERT_EQ(e.exit_code, 0) << e.out;
   for (const auto& [id, ch] : f.channels) {
     std::string name;
-    for (const char x : ch.topic) name += std::isalnum(static_cast<unsigned char>(x)) || x == '_' ? x : '_';
+    for (const char x : ch.topic.substr(1)) name += std::isalnum(static_cast<unsigned char>(x)) || x == '_' ? x : '_';
     std::ifstream csv(dir / "csv" / (name + ".csv"));
     ASSERT_TRUE(csv) << name;
     std::string header;
@@ -274,10 +279,45 @@ TEST(LfcTopic, RecordWritesMcapThatMcapCoreReadsBackAndExportWritesCsv) {
     std::size_t rows = 0;
     for (std::string l; std::getline(csv, l);) ++rows;
     EXPECT_EQ(rows, ours[id]) << ch.topic;
-    if (ch.topic == "rt/lfc_test/rec/pose") {
+    if (ch.topic == "/lfc_test/rec/pose") {
       EXPECT_EQ(header.rfind("log_time_ns,header.stamp.sec,", 0), 0u) << header;
     }
   }
+  fs::remove_all(dir);
+}
+
+// A writer of a fixed-size type (Point) that comes and goes before another topic's writer
+// appears, one of a variable-size type (PoseStamped) that comes later, and one (Health) that
+// spans both: record takes each from the moment its writer appears, so each writer, waiting for
+// its subscriber, finds one at once, and every sample of each is in the file.
+TEST(LfcTopic, RecordTakesEachTopicFromItsWriterOnAndLosesNoSampleOfLateOrLeavingWriters) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("lfc_late_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "late.mcap").string();
+  const std::string a = "rt/lfc_test/late/a", b = "rt/lfc_test/late/b", c = "rt/lfc_test/late/c";
+  Child rec({LFC_TOPIC_BIN, "--domain", std::to_string(test_domain()), "record", "--out", file, a, b, c, "--duration", "14"});
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  auto writer = [](const std::string& topic, const char* type, int count) {
+    return pub_args({topic, "--type", type, "--example", "--count", std::to_string(count), "--rate", "10",
+                     "--qos-class", "command", "--wait-subscribers", "1", "--timeout", "5"});
+  };
+  Child health(pub_args({c, "--type", "lfc_msgs/msg/Health", "--example", "--count", "30", "--rate", "10", "--qos-class",
+                         "command", "--wait-subscribers", "1", "--timeout", "5"}));
+  Child point(writer(a, "geometry_msgs/msg/Point", 3));
+  EXPECT_EQ(point.wait_ms(15000), 0) << "the Point writer found record's reader before any other topic had a writer";
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the Point writer is gone
+  Child pose(writer(b, "geometry_msgs/msg/PoseStamped", 5));
+  EXPECT_EQ(pose.wait_ms(15000), 0);
+  EXPECT_EQ(health.wait_ms(15000), 0);
+  ASSERT_EQ(rec.wait_ms(30000), 0);
+  const mcap::File f = mcap::read(file);
+  std::map<std::string, std::size_t> per_topic;
+  for (const auto& m : f.messages) ++per_topic[f.channels.at(m.channel_id).topic];
+  EXPECT_EQ(per_topic, (std::map<std::string, std::size_t>{{"/lfc_test/late/a", 3}, {"/lfc_test/late/b", 5},
+                                                           {"/lfc_test/late/c", 30}}));
+  const mcap::test::Facts node = mcap::test::mcap_core_read(file);
+  EXPECT_EQ(node.exit_code, 0) << node.out;
   fs::remove_all(dir);
 }
 

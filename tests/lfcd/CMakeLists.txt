@@ -7,6 +7,13 @@ if(TARGET lfc::lfcd)
   lfc_test(test_lfcd_supervisor SOURCES test_supervisor.cpp LIBS lfc::lfcd)
 endif()
 
+# The onboard flight logger through its tap (no DDS), its files read by lfc::mcap and @mcap/core.
+if(TARGET lfc::lfcd)
+  lfc_test(test_lfcd_flight_logger SOURCES test_flight_logger.cpp LIBS lfc::lfcd lfc::mcap)
+  target_include_directories(test_lfcd_flight_logger PRIVATE ${PROJECT_SOURCE_DIR}/tests/mcap ${PROJECT_SOURCE_DIR}/tests/dds)
+  target_compile_definitions(test_lfcd_flight_logger PRIVATE LFC_MCAP_READER_DIR="${PROJECT_SOURCE_DIR}/tests/mcap/mcap-reader")
+endif()
+
 # One test file per RT thread's stage: the stage driven by hand, on the shipped configuration
 # (config/lfcd.yaml, loaded through lfc::lfcd for its mission and vehicle).
 if(TARGET lfc::lfcd)

@@ -96,6 +96,37 @@ TEST(LfcdConfig, CanDefaultsAndErrors) {
             "lfcd.yaml:1: idle_command: 0.5 is out of range [0, 0.3]");
 }
 
+TEST(LfcdConfig, LoggingDefaultsAndErrors) {
+  const LoggingConfig d = logging_config_from_section(doc("{}"));
+  EXPECT_TRUE(d.enabled);
+  EXPECT_EQ(d.folder, "/var/log/lfc");
+  EXPECT_EQ(d.pre_arm_s, 5.0);
+  EXPECT_EQ(d.post_disarm_s, 5.0);
+  EXPECT_TRUE(d.rotate);
+  const LoggingConfig c = logging_config_from_section(
+      doc("enabled: false\nfolder: /tmp/x\npre_arm_s: 2\npost_disarm_s: 3\nmax_file_mb: 10\nrotate: false\n"
+          "keep_files: 4\nmin_free_mb: 50"));
+  EXPECT_FALSE(c.enabled);
+  EXPECT_EQ(c.folder, "/tmp/x");
+  EXPECT_EQ(c.pre_arm_s, 2.0);
+  EXPECT_EQ(c.post_disarm_s, 3.0);
+  EXPECT_EQ(c.max_file_mb, 10.0);
+  EXPECT_FALSE(c.rotate);
+  EXPECT_EQ(c.keep_files, 4.0);
+  EXPECT_EQ(c.min_free_mb, 50.0);
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("pre_arm_s: 601")); }),
+            "lfcd.yaml:1: pre_arm_s: 601 is out of range [0, 600]");
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("max_file_mb: 0")); }),
+            "lfcd.yaml:1: max_file_mb: 0 is out of range [1, 1e+06]");
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("keep_files: 2.5")); }),
+            "lfcd.yaml:1: keep_files: must be an integer");
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("folder: \"\"")); }),
+            "lfcd.yaml:1: folder: must name a folder (logging.enabled: false turns the log off)");
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("rotate: maybe")); }),
+            "lfcd.yaml:1: rotate: 'maybe' is not one of: true, false");
+  EXPECT_EQ(error_of([] { logging_config_from_section(doc("foldr: /tmp")); }), "lfcd.yaml:1: foldr: unknown key");
+}
+
 TEST(LfcdConfig, CanInterfaceMayBeAUdpMulticastBus) {
   const auto d = can_config_from_section(doc("{}"));
   EXPECT_EQ(d.interface, "vcan0");

@@ -25,13 +25,17 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include "lfc/dds/sample_tap.hpp"
+
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace lfc::dds {
 
@@ -58,6 +62,8 @@ inline constexpr const char* kParticipantProfile = "lfc_participant";
 /// Loads the XML profile file into the process's Fast DDS factory (idempotent per path).
 /// Throws DdsError naming the file when it is missing or does not parse.
 void load_qos_profiles(const std::string& xml_path);
+
+class WriterBase;
 
 /// The process's DomainParticipant, from profile lfc_participant on `domain_id`.
 class Participant {
@@ -89,15 +95,25 @@ class Participant {
   /// The DataReaderQos / DataWriterQos of a profile. Throws DdsError naming it when missing.
   [[nodiscard]] fdds::DataReaderQos reader_qos(QosClass c) const;
   [[nodiscard]] fdds::DataWriterQos writer_qos(QosClass c) const;
+  /// The tap that endpoints created from now on offer themselves to (not owned; must outlive
+  /// them). Set at start-up, before the endpoints. Not RT-safe.
+  void set_tap(SampleTap* tap) noexcept { tap_ = tap; }
+  [[nodiscard]] SampleTap* tap() const noexcept { return tap_; }
+  /// Samples published so far by each writer alive on this participant, by topic name (the
+  /// daemon's own published counters). Not RT-safe.
+  [[nodiscard]] std::map<std::string, std::uint64_t> published_counts() const;
 
  private:
+  friend class WriterBase;
+  SampleTap* tap_ = nullptr;
+  std::vector<const WriterBase*> writers_;  // guarded by mutex_
   int domain_id_;
   std::string enclave_dir_;
   std::string enclave_subject_;  // "" = no security
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
 };
 
 /// Match and QoS-incompatibility bookkeeping shared by readers and writers (Fast DDS threads
@@ -118,8 +134,11 @@ class WriterBase : private fdds::DataWriterListener {
   WriterBase(WriterBase&&) = delete;
   WriterBase& operator=(WriterBase&&) = delete;
 
-  /// Publishes a sample of this writer's type. Not RT-safe (Fast DDS locks and may allocate).
+  /// Publishes a sample of this writer's type (and hands it to the participant's tap when it
+  /// was published). Not RT-safe (Fast DDS locks and may allocate).
   bool write_untyped(void* sample) noexcept;
+  /// Samples published (write accepted by Fast DDS) since construction. Any thread.
+  [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(std::memory_order_relaxed); }
   /// Waits up to timeout_ms for at least `count` matched readers. Not RT-safe.
   bool wait_for_readers(int count, int timeout_ms) const noexcept;
   [[nodiscard]] const MatchStatus& status() const noexcept { return status_; }
@@ -134,6 +153,9 @@ class WriterBase : private fdds::DataWriterListener {
   std::string topic_name_;
   fdds::DataWriter* writer_ = nullptr;
   MatchStatus status_;
+  std::atomic<std::uint64_t> published_{0};
+  SampleTap* tap_ = nullptr;
+  int tap_id_ = -1;
 };
 
 /// An untyped DataReader. `qos` picks the profile; `override_qos` (optional) replaces it
@@ -164,6 +186,8 @@ class ReaderBase : private fdds::DataReaderListener {
   std::string topic_name_;
   fdds::DataReader* reader_ = nullptr;
   MatchStatus status_;
+  SampleTap* tap_ = nullptr;
+  int tap_id_ = -1;
 };
 
 /// A typed writer: `PubSubT` is a fastddsgen PubSubType (geometry_msgs::msg::PoseStampedPubSubType).

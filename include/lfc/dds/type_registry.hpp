@@ -8,6 +8,7 @@
 
 #include "lfc/dds/config.hpp"
 #include "lfc/dds/entities.hpp"
+#include "lfc/dds/idl_text.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -42,9 +43,7 @@ const TypeInfo* find_type_by_dds_name(std::string_view dds_name);
 /// Accepts "geometry_msgs/msg/PoseStamped" or "geometry_msgs/PoseStamped".
 const TypeInfo* find_type_by_ros_name(std::string_view ros_name);
 
-/// The "ros2idl" schema for MCAP: the type's IDL followed by each dependency's, separated by
-/// "================================================================================\nIDL: pkg/msg/T\n"
-/// lines, the layout rosbag2 uses. #include lines are dropped: every dependency is in the text.
+/// The type's "ros2idl" schema for MCAP (lfc/dds/idl_text.hpp: ros2idl_schema of its ROS name).
 std::string ros2idl_schema(const TypeInfo& t);
 
 /// A sample of any registered type, owned (created/deleted through its TopicDataType).

@@ -67,10 +67,27 @@ struct TelemetryConfig {
   static const std::array<config::NumberKey<TelemetryConfig>, 2>& number_keys();
 };
 
+/// The onboard flight log (src/lfcd/logger/flight_logger.hpp): one MCAP per flight, from
+/// pre_arm_s before arming to post_disarm_s after disarming.
+struct LoggingConfig {
+  bool enabled = true;
+  std::string folder = "/var/log/lfc";  ///< created when missing; a relative path is the daemon's cwd's
+  double pre_arm_s = 5.0;       ///< kept in memory while disarmed, written when the vehicle arms
+  double post_disarm_s = 5.0;   ///< logged on after disarming (a re-arm meanwhile continues the file)
+  double max_file_mb = 1024.0;  ///< a file reaching it is closed: rotate: next part, else logging stops
+  bool rotate = true;
+  double keep_files = 100;      ///< retention: the oldest flight logs beyond this many are deleted (0: keep all)
+  double min_free_mb = 200;     ///< free space under this: no new file, logging stops with a warning
+
+  /// The number keys of the logging section with their ranges (loading uses this one table).
+  static const std::array<config::NumberKey<LoggingConfig>, 5>& number_keys();
+};
+
 /// Parsers of the daemon's own sections (each calls finish() on its section).
 flight::Config flight_config_from_section(const config::Section& s);
 flight::LevelDescent::Config descent_config_from_section(const config::Section& s, double mass_kg);
 CanConfig can_config_from_section(const config::Section& s);
 TelemetryConfig telemetry_config_from_section(const config::Section& s);
+LoggingConfig logging_config_from_section(const config::Section& s);
 
 }  // namespace lfc::lfcd

@@ -8,7 +8,7 @@
 //   vehicle, gains: optional overrides of the mission's (config/vehicles, config/gains)
 //   threads: {mocap_input, reference_generator, position_loop, can_interface}: lfc::rt
 //            ThreadConfig mappings (priority, cpus, mode, period_us, deadline_us, ...)
-//   flight, can, telemetry: lfc/lfcd/config.hpp
+//   flight, can, telemetry, logging: lfc/lfcd/config.hpp
 //   reference: {takeoff_speed_mps, yaw_rad, hover_filter_s}
 //   dds: lfc/dds/config.hpp
 //   stats_file: path of the JSON statistics written at exit ("" = none)
@@ -52,6 +52,7 @@ struct DaemonConfig {
   flight::LevelDescent::Config descent;
   CanConfig can;
   TelemetryConfig telemetry;
+  LoggingConfig logging;
   ReferenceConfig reference;
   dds::DdsConfig dds;
   std::string stats_file;

@@ -28,6 +28,7 @@
 #include "threads/reference_generator/reference_generator.hpp"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,10 @@ struct RunStats {
   std::uint64_t stop_commands_sent = 0;
   double run_s = 0.0;
   ObstacleRunStats obstacles;
+  /// Samples each of the daemon's writers published (by DDS topic), and the onboard log's own
+  /// account (FlightLogger::summary()).
+  std::map<std::string, std::uint64_t> published;
+  json::Json onboard_log;
 };
 
 /// The document described above (deadline_misses is the threads' sum).

@@ -120,6 +120,34 @@ if [ "$kind" != daemon_killed ]; then
   check "no heap allocation in the RT loops ($(jq .alloc_guard.violations $d))" "[ \"\$(jq .alloc_guard.violations $d)\" = 0 ]"
   echo "deadline misses: $(jq .deadline_misses $d); mocap-to-CAN latency us: $(jq -c .mocap_to_can_latency_us $d)"
 fi
+# lfcd's onboard log (src/lfcd/logger/): one file, opened by Foxglove's @mcap/core through its
+# indexes (tests/mcap/mcap-reader/read.mjs), ROS names and offered_qos_profiles on every
+# channel, and every sample each of lfcd's writers published (its own counters, lfcd_stats.json
+# "published") in it, none dropped on the way.
+onboard_log_checks() {
+  local logs=("$out"/flight_logs/*.mcap) reader="$here/../../mcap/mcap-reader" facts="$out/onboard_log.facts"
+  check "one onboard log (${logs[*]})" "[ ${#logs[@]} = 1 ] && [ -f \"${logs[0]}\" ]"
+  [ -f "${logs[0]}" ] || return 0
+  [ -d "$reader/node_modules/@mcap/support" ] || (cd "$reader" && npm ci --no-audit --no-fund >/dev/null 2>&1)
+  node "$reader/read.mjs" "${logs[0]}" > "$facts" 2>&1
+  check "the onboard log opens through @mcap/core's indexed reader ($(grep -m1 '^indexed ' "$facts"))" \
+    "grep -q '^indexed ' $facts && ! grep -q '^error' $facts"
+  check "ROS names on every channel" "! awk '\$1 == \"channel\" && \$3 !~ /^\\// { bad = 1 } END { exit !bad }' $facts"
+  check "offered_qos_profiles and the DDS name on every channel" \
+    "! awk '\$1 == \"channel_meta\" && (\$4 != \"yaml\" || \$3 == \"-\") { bad = 1 } END { exit !bad }' $facts"
+  check "metadata names lfc's version and the vehicle" "grep -q '^metadata lfc .*vehicle=' $facts && grep -q 'version=' $facts"
+  check "no sample dropped on the way ($(jq -c '[.onboard_log.lanes[].dropped_queue_full]' $d), too large $(jq '[.onboard_log.topics[].too_large] | add' $d))" \
+    "[ \"\$(jq '[.onboard_log.lanes[].dropped_queue_full, .onboard_log.topics[].too_large] | add' $d)\" = 0 ]"
+  local topic ros id n published
+  for topic in $(jq -r '.published | keys[]' "$d"); do
+    ros="/${topic#rt/}"
+    id=$(awk -v t="$ros" '$1 == "channel" && $3 == t { print $2 }' "$facts")
+    n=$(awk -v c="$id" '$1 == "indexed_count" && $2 == c { print $3 }' "$facts")
+    published=$(jq --arg t "$topic" '.published[$t]' "$d")
+    check "$ros: ${n:-0} of the $published samples lfcd published are in the onboard log" "[ \"${n:-0}\" = $published ] && [ $published -gt 0 ]"
+  done
+}
+[ "$kind" != daemon_killed ] && [ -f "$d" ] && onboard_log_checks
 landing_checks() {
   check "landed, motors stopped" "[ \"\$(jq .landed $s)\" = true ] && [ \"\$(jq .motors_stopped $s)\" = true ]"
   check "touchdown $(jq .last_touchdown_speed_mps $s) m/s < 0.5" "lt \$(jq .last_touchdown_speed_mps $s) 0.5"

@@ -43,7 +43,8 @@
 #                       gains' field: a = 6 m/s in x and y, c = (0.75 - 0.35) / 2.25 m)
 # Writes OUT_DIR/{lfcd.log, sim.log, lfcd_stats.json, sim_summary.json, trajectory.csv,
 # sim_trajectory.csv, commands.log (this script's steps and the session's ack lines),
-# events.env (wall-clock epoch seconds of the kill / daemon kill), bus.log, flight.mcap}.
+# events.env (wall-clock epoch seconds of the kill / daemon kill), bus.log, flight.mcap} and lfcd's
+# onboard log, OUT_DIR/flight_logs/*.mcap.
 # Exit 0 when the sequence ran, 1 when a process died or a command was refused.
 #
 # The shipped configuration flies as it is, natively and in the QEMU guest of scripts/vcan-run:
@@ -77,7 +78,11 @@ scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 end=${LFC_SIL_END:-land}
 hz=${LFC_SIL_MOCAP_HZ:-100}
 period_us=$((1000000 / hz))
+# The onboard log in OUT_DIR/flight_logs, its windows wide enough to hold the whole run, so that
+# it holds every sample lfcd published (check_flight.sh compares it with lfcd's counters).
 lfcd_edits=(-e "s#^stats_file: \"\"#stats_file: \"$out/lfcd_stats.json\"#"
+            -e "s#^  folder: /var/log/lfc #  folder: $out/flight_logs #"
+            -e "s#^  pre_arm_s: 5 #  pre_arm_s: 600 #" -e "s#^  post_disarm_s: 5 #  post_disarm_s: 600 #"
             -e "s#^  trajectory_file: \"\" #  trajectory_file: \"$out/trajectory.csv\" #"
             -e "s#^    period_us: 10000\b#    period_us: $period_us#"
             -e "s#^    deadline_us: 8000\b#    deadline_us: $((period_us * 8 / 10))#"
