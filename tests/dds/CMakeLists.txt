@@ -18,5 +18,5 @@ foreach(t test_dds_pubsub test_mocap_reader test_lfc_topic)
   target_compile_definitions(${t} PRIVATE
     LFC_TOPIC_BIN="$<TARGET_FILE:lfc-topic>"
     LFC_MCAP_READER_DIR="${PROJECT_SOURCE_DIR}/tests/mcap/mcap-reader")
-  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/mcap)  # mcap_core.hpp
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/mcap ${CMAKE_CURRENT_SOURCE_DIR})  # mcap_core.hpp
 endforeach()
