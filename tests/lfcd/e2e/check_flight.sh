@@ -146,6 +146,12 @@ onboard_log_checks() {
     published=$(jq --arg t "$topic" '.published[$t]' "$d")
     check "$ros: ${n:-0} of the $published samples lfcd published are in the onboard log" "[ \"${n:-0}\" = $published ] && [ $published -gt 0 ]"
   done
+  # lfc-topic export reads it: one CSV row per odom sample published, the metadata beside.
+  rm -rf "$out/onboard_csv"
+  "$bin/lfc-topic" export "${logs[0]}" --csv "$out/onboard_csv" > "$out/onboard_export.log" 2>&1
+  published=$(jq '.published["rt/lfc/odom"]' "$d")
+  check "lfc-topic export of the onboard log: $(($(wc -l < "$out/onboard_csv/lfc_odom.csv" 2>/dev/null || echo 1) - 1)) odom rows, metadata.json" \
+    "[ \$((\$(wc -l < $out/onboard_csv/lfc_odom.csv) - 1)) = $published ] && jq -e .lfc.vehicle $out/onboard_csv/metadata.json >/dev/null"
 }
 [ "$kind" != daemon_killed ] && [ -f "$d" ] && onboard_log_checks
 landing_checks() {

@@ -70,6 +70,8 @@ fifos=$out
 finish() {  # copies the flight's files (not its FIFOs) to OUT_DIR and removes the work folder
   local f
   for f in "$out"/*; do [ -f "$f" ] && cp "$f" "$final_out/"; done
+  rm -rf "$final_out/flight_logs"  # this flight's onboard log only
+  [ -d "$out/flight_logs" ] && cp -r "$out/flight_logs" "$final_out/"
   [ -z "${LFC_SIL_WORK_DIR:-}" ] && rm -rf "$out"
 }
 trap finish EXIT
