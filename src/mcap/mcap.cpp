@@ -34,6 +34,16 @@ void put_map(std::string& b, const std::map<std::string, std::string>& m) {
   }
   put_str(b, e);  // map: uint32 byte length + entries
 }
+/// A map or an array of (K, V) tuples: uint32 byte length + the pairs.
+template <class K, class V, class Pairs>
+void put_pairs(std::string& b, const Pairs& pairs) {
+  std::string e;
+  for (const auto& [k, v] : pairs) {
+    put<K>(e, k);
+    put<V>(e, v);
+  }
+  put_str(b, e);
+}
 std::string framed(std::uint8_t op, const std::string& body) {
   std::string r;
   r.reserve(body.size() + 9);
@@ -216,12 +226,7 @@ void Writer::flush_chunk() {
   for (const auto& [channel, entries] : chunk_message_index_) {
     std::string m;
     put<std::uint16_t>(m, channel);
-    std::string arr;
-    for (const auto& [t, off] : entries) {
-      put<std::uint64_t>(arr, t);
-      put<std::uint64_t>(arr, off);
-    }
-    put_str(m, arr);
+    put_pairs<std::uint64_t, std::uint64_t>(m, entries);  // (log time, offset in the chunk)
     ci.message_index_offsets[channel] = offset_;
     record(kMessageIndex, m);
   }
@@ -271,12 +276,7 @@ void Writer::close() {
   put<std::uint32_t>(st, static_cast<std::uint32_t>(chunk_indexes_.size()));
   put<std::uint64_t>(st, start_ns_);
   put<std::uint64_t>(st, end_ns_);
-  std::string counts;
-  for (const auto& [id, n] : per_channel_) {
-    put<std::uint16_t>(counts, id);
-    put<std::uint64_t>(counts, n);
-  }
-  put_str(st, counts);
+  put_pairs<std::uint16_t, std::uint64_t>(st, per_channel_);
   group(kStatistics, {st});
   bodies.clear();
   for (const auto& ci : chunk_indexes_) {
@@ -285,12 +285,7 @@ void Writer::close() {
     put<std::uint64_t>(b, ci.end_ns);
     put<std::uint64_t>(b, ci.offset);
     put<std::uint64_t>(b, ci.length);
-    std::string offsets;
-    for (const auto& [channel, at] : ci.message_index_offsets) {
-      put<std::uint16_t>(offsets, channel);
-      put<std::uint64_t>(offsets, at);
-    }
-    put_str(b, offsets);
+    put_pairs<std::uint16_t, std::uint64_t>(b, ci.message_index_offsets);
     put<std::uint64_t>(b, ci.message_index_length);
     put_str(b, to_string(options_.compression));
     put<std::uint64_t>(b, ci.compressed);

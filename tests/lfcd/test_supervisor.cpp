@@ -176,7 +176,7 @@ TEST(RunStats, KeysInTheirOrderAndNullForNonFinite) {
   EXPECT_EQ(keys, (std::vector<std::string>{"threads", "deadline_misses", "mocap_to_can_latency_us", "mission",
                                             "final_state", "alloc_guard", "mocap", "can", "ahrs_late_events",
                                             "deadline_bursts", "commands_sent", "stop_commands_sent", "run_s",
-                                            "obstacles"}));
+                                            "obstacles", "published", "onboard_log"}));
   // (Values are compared as C++ values: GoogleTest would print a json as a container.)
   EXPECT_EQ(doc["deadline_misses"].get<std::uint64_t>(), 4u) << "the threads' sum";
   EXPECT_EQ(doc["threads"][0]["name"].get<std::string>(), "pos\"1");

@@ -22,10 +22,31 @@ std::vector<std::uint8_t> bytes_of(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b, std::size_t n) {
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(n));
+}
+
+/// What read() refuses the file with ("no error" when it reads it).
+std::string read_error(const std::string& path) {
+  try {
+    (void)read(path);
+  } catch (const McapError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 std::uint64_t u64_at(const std::vector<std::uint8_t>& b, std::size_t at) {
   std::uint64_t v = 0;
   for (std::size_t i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(b[at + i]) << (8 * i);
   return v;
+}
+
+WriterOptions stored_chunks() {
+  WriterOptions o;
+  o.compression = Compression::kNone;
+  return o;
 }
 
 /// A file of `n` messages on two channels, one every 1 ms from t0 (log time), 200-byte payloads.
@@ -116,9 +137,7 @@ TEST(Mcap, RoundTripsSchemasChannelsMetadataAndMessagesThroughZstdChunks) {
 
 TEST(Mcap, StoredChunksRoundTripAndAMessageOnAnUnknownChannelIsRefused) {
   const std::string p = temp_path("stored.mcap");
-  WriterOptions o;
-  o.compression = Compression::kNone;
-  write_long(p, 10, 1000, o);
+  write_long(p, 10, 1000, stored_chunks());
   const File f = read(p);
   EXPECT_EQ(f.chunk_compressions.at(""), 1u);
   EXPECT_EQ(f.messages.size(), 10u);
@@ -154,40 +173,22 @@ TEST(Mcap, TruncatedFileIsRefusedByName) {
   write_long(p, 10, 0);
   const auto b = bytes_of(p);
   ASSERT_GT(b.size(), 3u);
-  {
-    std::ofstream o(p, std::ios::binary | std::ios::trunc);
-    o.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size() - 3));  // cut the tail
-  }
-  try {
-    (void)read(p);
-    FAIL() << "expected McapError";
-  } catch (const McapError& e) {
-    EXPECT_NE(std::string(e.what()).find("truncated MCAP file"), std::string::npos) << e.what();
-  }
+  write_bytes(p, b, b.size() - 3);  // cut the tail
+  EXPECT_NE(read_error(p).find("truncated MCAP file"), std::string::npos) << read_error(p);
   std::remove(p.c_str());
 }
 
 TEST(Mcap, ACorruptChunkIsRefusedByItsCrc) {
   const std::string p = temp_path("crc.mcap");
-  WriterOptions o;
-  o.compression = Compression::kNone;
-  write_long(p, 10, 0, o);
+  write_long(p, 10, 0, stored_chunks());
   auto b = bytes_of(p);
   // The first message's payload byte 4 ("i") sits inside the stored chunk: flip it.
   const std::vector<std::uint8_t> payload_start = {0, 1, 0, 0, 0, 0};
   const auto at = std::search(b.begin() + 8, b.end(), payload_start.begin(), payload_start.end());
   ASSERT_NE(at, b.end());
   at[4] ^= 0xff;
-  {
-    std::ofstream out(p, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  }
-  try {
-    (void)read(p);
-    FAIL() << "expected McapError";
-  } catch (const McapError& e) {
-    EXPECT_NE(std::string(e.what()).find("chunk CRC mismatch"), std::string::npos) << e.what();
-  }
+  write_bytes(p, b, b.size());
+  EXPECT_NE(read_error(p).find("chunk CRC mismatch"), std::string::npos) << read_error(p);
   std::remove(p.c_str());
 }
 

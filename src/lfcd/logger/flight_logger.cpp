@@ -148,12 +148,15 @@ void FlightLogger::on_sample(int id, const void* sample) noexcept {
 void FlightLogger::start() {
   if (!cfg_.logging.enabled) return;
   // Said once at start, not only at the first arming: an unwritable folder is a warning, the
-  // daemon runs (and the next arming tries again).
+  // daemon runs (and each arming tries again). The folder itself is made at the first arming.
+  fs::path existing = fs::absolute(cfg_.logging.folder);
   std::error_code ec;
-  fs::create_directories(cfg_.logging.folder, ec);
-  if (ec || ::access(cfg_.logging.folder.c_str(), W_OK) != 0) {
-    spdlog::warn("onboard log: logging.folder {} cannot be written ({}): flights will not be logged",
-                 cfg_.logging.folder, ec ? ec.message() : std::strerror(errno));
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path()) {
+    existing = existing.parent_path();
+  }
+  if (::access(existing.c_str(), W_OK) != 0) {
+    spdlog::warn("onboard log: logging.folder {} cannot be written ({}: {}): flights will not be logged",
+                 cfg_.logging.folder, existing.string(), std::strerror(errno));
   }
   spdlog::info("onboard log: {} ({} s before arming, {} s after disarming, {} MB files{})", cfg_.logging.folder,
                cfg_.logging.pre_arm_s, cfg_.logging.post_disarm_s, cfg_.logging.max_file_mb,

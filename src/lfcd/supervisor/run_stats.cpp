@@ -94,12 +94,12 @@ Json to_json(const RunStats& r) {
                  {"dropped", b.dropped}};
     bodies.push_back(std::move(body));
   }
-  doc["published"] = r.published;
-  doc["onboard_log"] = r.onboard_log;
   doc["obstacles"] = {{"source", r.obstacles.source},
                       {"arrays_accepted", r.obstacles.arrays_accepted},
                       {"arrays_rejected", r.obstacles.arrays_rejected},
                       {"bodies", std::move(bodies)}};
+  doc["published"] = r.published;
+  doc["onboard_log"] = r.onboard_log;
   return doc;
 }
 

@@ -15,7 +15,11 @@
 //   commands_sent, stop_commands_sent, run_s,
 //   obstacles {source, arrays_accepted, arrays_rejected,
 //              bodies [{id, topic, received, accepted, rejected_nan, rejected_jump,
-//                       rejected_stale, rejected_out_of_order, rejected_future, appeared, dropped}]}
+//                       rejected_stale, rejected_out_of_order, rejected_future, appeared, dropped}]},
+//   published {DDS topic: samples its writer published},
+//   onboard_log {enabled, folder, files, failures, lanes {mocap|telemetry|command:
+//                {dropped_queue_full}}, topics {DDS topic: {ros_topic, direction, handed_over,
+//                too_large, logged, outside_flight}}} (logger/flight_logger.hpp)
 // Times in us are whole microseconds (truncated), except the latency's (fractional). A
 // non-finite figure is null.
 //

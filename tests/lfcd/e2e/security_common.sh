@@ -22,14 +22,17 @@ wait_log() {  # wait_log FILE REGEX SECONDS
 }
 # secure_config CONFIG DOMAIN BUS ENCLAVE_DIR OUT [DDS_LINE]: config/CONFIG (lfcd.yaml, sim.yaml)
 # on DDS domain DOMAIN and DroneCAN bus BUS, with dds.security.enclave ENCLAVE_DIR (and one more
-# line DDS_LINE in its dds section), lfcd's stats to $tmp/stats-DOMAIN.json.
+# line DDS_LINE in its dds section), lfcd's stats to $tmp/stats-DOMAIN.json, its onboard logs to
+# $tmp/flight_logs-DOMAIN (not the machine's /var/log/lfc).
 secure_config() {
   local extra=""
   [ -n "${6:-}" ] && extra="\\n  $6"
   sed -e "s/^  domain_id: 0\$/  domain_id: $2/" -e "s/^  interface: vcan0 /  interface: $3 /" \
       -e "s#^stats_file: \".*\"#stats_file: \"$tmp/stats-$2.json\"#" \
+      -e "s#^  folder: /var/log/lfc #  folder: $tmp/flight_logs-$2 #" \
       -e "s#^  topic_prefix: rt/lfc\$#  topic_prefix: rt/lfc$extra\n  security:\n    enclave: $4#" \
       "$root/config/$1" > "$5"
-  grep -q "^    enclave: $4\$" "$5" && grep -q "^  interface: $3 " "$5" && grep -q "^  domain_id: $2\$" "$5" ||
+  grep -q "^    enclave: $4\$" "$5" && grep -q "^  interface: $3 " "$5" && grep -q "^  domain_id: $2\$" "$5" &&
+    { [ "$1" != lfcd.yaml ] || grep -q "^  folder: $tmp/flight_logs-$2 " "$5"; } ||
     { echo "FAIL: config/$1 lost the lines this test edits"; exit 1; }
 }
