@@ -34,8 +34,11 @@ const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos
   pub TOPIC --type T --example [--seed N] [--rate HZ] [--count N] [--qos-class stream|state|command]
             [--wait-subscribers N]         deterministic sample of any known type
   record --out FILE.mcap [TOPICS...] [--duration S] [--count N] [--discover S]
-                                           MCAP with CDR payloads and ros2idl schemas
-  export FILE.mcap --csv DIR               one CSV per topic, columns named by IDL field paths
+                                           MCAP in rosbag2's ros2 profile (ROS names, QoS, zstd
+                                           chunks, indexes); each topic from its writer's
+                                           appearance; none named: every known one that appears
+  export FILE.mcap --csv DIR               one CSV per topic, columns named by IDL field paths,
+                                           and metadata.json (recordings and lfcd's onboard logs)
   types                                    every known type (ROS name, DDS name)
 common: --config FILE reads the daemon YAML's dds: section (domain_id, qos_file, topic_prefix,
         security.enclave); --enclave DIR joins with that DDS Security enclave (lfc-keystore)
