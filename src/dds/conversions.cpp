@@ -31,6 +31,9 @@ geometry_msgs::msg::Quaternion quat(const Eigen::Quaterniond& q) {
   m.w(q.w());
   return m;
 }
+geometry_msgs::msg::Point point(const Vec3& v) { return point(lfc::eig(v)); }
+geometry_msgs::msg::Vector3 vec(const Vec3& v) { return vec(lfc::eig(v)); }
+geometry_msgs::msg::Quaternion quat(const Quat& q) { return quat(lfc::eigq(q)); }
 Eigen::Vector3d eig(const geometry_msgs::msg::Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d eig(const geometry_msgs::msg::Vector3& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Quaterniond eig(const geometry_msgs::msg::Quaternion& q) { return {q.w(), q.x(), q.y(), q.z()}; }
@@ -151,35 +154,35 @@ void to_msg(const ObstacleSet& in, const std::string& frame_id, lfc_msgs::msg::O
   }
 }
 
-CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept {
-  CommandRequest c;
+command::CommandRequest command_from_msg(const lfc_msgs::msg::Command& m, std::int64_t receive_mono_ns) noexcept {
+  command::CommandRequest c;
   c.request_id = m.request_id();
   c.client_id = m.client_id();
   c.stamp_ns = from_time_msg(m.stamp());
   c.raw_kind = m.kind();
-  c.kind = (m.kind() >= 1 && m.kind() <= 7) ? static_cast<CommandKind>(m.kind()) : CommandKind::Unknown;
+  c.kind = (m.kind() >= 1 && m.kind() <= 7) ? static_cast<command::CommandKind>(m.kind()) : command::CommandKind::Unknown;
   c.altitude_m = m.altitude_m();
   c.trajectory.assign(std::string_view(m.trajectory().c_str()));
-  c.target_W_m = eig(m.target_m());
+  c.target_W_m = arr(eig(m.target_m()));
   c.speed_mps = m.speed_mps();
   c.duration_s = m.duration_s();
   c.receive_stamp_ns = receive_mono_ns;
   return c;
 }
 
-void to_msg(const CommandRequest& in, lfc_msgs::msg::Command& m) {
+void to_msg(const command::CommandRequest& in, lfc_msgs::msg::Command& m) {
   m.stamp(to_time_msg(in.stamp_ns != 0 ? in.stamp_ns : lfc::realtime_now_ns()));
   m.request_id(in.request_id);
   m.client_id(in.client_id);
   m.kind(in.raw_kind != 0 ? in.raw_kind : static_cast<std::uint8_t>(in.kind));
   m.altitude_m(in.altitude_m);
   m.trajectory(std::string(in.trajectory.view()));
-  m.target_m(point(in.target_W_m));
+  m.target_m(point(lfc::eig(in.target_W_m)));
   m.speed_mps(in.speed_mps);
   m.duration_s(in.duration_s);
 }
 
-void to_msg(const CommandAckOut& in, lfc_msgs::msg::CommandAck& m) {
+void to_msg(const command::CommandAck& in, lfc_msgs::msg::CommandAck& m) {
   m.stamp(to_time_msg(lfc::realtime_now_ns()));
   m.request_id(in.request_id);
   m.client_id(in.client_id);
@@ -188,8 +191,8 @@ void to_msg(const CommandAckOut& in, lfc_msgs::msg::CommandAck& m) {
   m.reason(std::string(in.reason.view()));
 }
 
-CommandAckOut ack_from_msg(const lfc_msgs::msg::CommandAck& m) {
-  CommandAckOut a;
+command::CommandAck ack_from_msg(const lfc_msgs::msg::CommandAck& m) {
+  command::CommandAck a;
   a.request_id = m.request_id();
   a.client_id = m.client_id();
   a.raw_kind = m.kind();
@@ -204,7 +207,7 @@ void to_msg(const StateOut& in, const std::string& world_frame_id, const std::st
   if (m.child_frame_id() != body_frame_id) m.child_frame_id(body_frame_id);
   m.pose().pose().position(point(in.pos_W_m));
   m.pose().pose().orientation(quat(in.q_WB));
-  const Eigen::Vector3d vel_B = in.q_WB.conjugate() * in.vel_W_mps;
+  const Eigen::Vector3d vel_B = lfc::eigq(in.q_WB).conjugate() * lfc::eig(in.vel_W_mps);
   m.twist().twist().linear(vec(vel_B));
   m.twist().twist().angular(vec(in.omega_B_radps));
 }
@@ -212,10 +215,11 @@ void to_msg(const StateOut& in, const std::string& world_frame_id, const std::st
 StateOut state_from_msg(const nav_msgs::msg::Odometry& m) {
   StateOut s;
   s.stamp_ns = realtime_to_mono_ns(from_time_msg(m.header().stamp()));
-  s.pos_W_m = eig(m.pose().pose().position());
-  s.q_WB = eig(m.pose().pose().orientation());
-  s.vel_W_mps = s.q_WB * eig(m.twist().twist().linear());
-  s.omega_B_radps = eig(m.twist().twist().angular());
+  const Eigen::Quaterniond q_WB = eig(m.pose().pose().orientation());
+  s.pos_W_m = arr(eig(m.pose().pose().position()));
+  s.q_WB = arrq(q_WB);
+  s.vel_W_mps = arr(q_WB * eig(m.twist().twist().linear()));
+  s.omega_B_radps = arr(eig(m.twist().twist().angular()));
   return s;
 }
 
@@ -304,27 +308,6 @@ void to_msg(const HealthOut& in, lfc_msgs::msg::Health& m) {
 }
 
 // --- enum names (types.hpp) -------------------------------------------------------------------
-
-std::string_view to_string(CommandKind k) noexcept {
-  switch (k) {
-    case CommandKind::Arm: return "arm";
-    case CommandKind::Disarm: return "disarm";
-    case CommandKind::Takeoff: return "takeoff";
-    case CommandKind::Land: return "land";
-    case CommandKind::StartTrajectory: return "start_trajectory";
-    case CommandKind::StopTrajectory: return "stop_trajectory";
-    case CommandKind::Kill: return "kill";
-    case CommandKind::Unknown: break;
-  }
-  return "unknown";
-}
-
-CommandKind command_kind_from_string(std::string_view s) noexcept {
-  for (std::uint8_t k = 1; k <= 7; ++k) {
-    if (to_string(static_cast<CommandKind>(k)) == s) return static_cast<CommandKind>(k);
-  }
-  return CommandKind::Unknown;
-}
 
 std::string_view to_string(FlightModeKind m) noexcept {
   switch (m) {

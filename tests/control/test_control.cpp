@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/key_table.hpp"
 #include "../model/error_of.hpp"
+#include "source_dir.hpp"
 
 #include <cmath>
 #include <functional>
@@ -178,6 +180,48 @@ TEST(PositionController, BadConfigNamesKeyAndRange) {
   c.pid.kp.y() = -1;
   EXPECT_EQ(error_of([&] { PositionController pc(c, vehicle()); }),
             "position_controller: kp: y = -1 is out of range [0, 100]");
+}
+
+const std::string kPid = "{kp: [1, 1, 1], ki: [0, 0, 0], kd: [1, 1, 1], out_limit: [5, 5, 5]}";
+
+PositionConfig load_position(const std::string& keys) {
+  return PositionConfig::from_section(lfc::config::Section::load_string("pid: " + kPid + "\n" + keys, "g.yaml"));
+}
+
+AttitudeConfig load_attitude(const std::string& keys) {
+  return AttitudeConfig::from_section(
+      lfc::config::Section::load_string("attitude: " + kPid + "\nrate: " + kPid + "\n" + keys, "g.yaml"));
+}
+
+// Loading (through `load`, which takes "key: value") and validate() against a Checker named
+// `component` refuse each key of `Config`'s table outside its range.
+template <typename Config, typename Load>
+void expect_each_key_refused(Load load, const Config& valid, const std::string& component) {
+  lfc::test::expect_loading_refuses_each_key(Config::number_keys(),
+                                             [&](const std::string& k, const std::string& v) { (void)load(k + ": " + v); });
+  lfc::test::expect_validation_refuses_each_key(
+      Config::number_keys(), valid, [&](const Config& c) { c.validate(lfc::Checker(component)); }, component + ": ");
+}
+
+TEST(PositionConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues want = {
+      {"max_tilt_deg", 25}, {"min_thrust_ratio", 0.1}, {"max_thrust_ratio", 0.8}, {"min_vertical_accel_mps2", -3}};
+  lfc::test::expect_members(load_position(lfc::test::yaml_lines(want)), PositionConfig::number_keys(), want);
+}
+
+TEST(PositionConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  expect_each_key_refused(load_position, default_gains().position, "position_controller");
+  EXPECT_EQ(error_of([] { (void)load_position("min_thrust_ratio: 0.4\nmax_thrust_ratio: 0.3\n"); }),
+            "g.yaml:3: max_thrust_ratio: must be at least min_thrust_ratio (0.4)");
+}
+
+TEST(AttitudeConfig, EveryNumberKeyIsReadIntoItsMember) {
+  const lfc::test::KeyValues want = {{"rate_d_cutoff_hz", 55}};
+  lfc::test::expect_members(load_attitude(lfc::test::yaml_lines(want)), AttitudeConfig::number_keys(), want);
+}
+
+TEST(AttitudeConfig, LoadingAndValidateRefuseEachTableKeyOutsideItsRange) {
+  expect_each_key_refused(load_attitude, default_gains().attitude, "attitude_controller");
 }
 
 TEST(AttitudeController, TorqueSignsAndRateDamping) {

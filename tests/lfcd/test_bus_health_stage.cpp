@@ -1,6 +1,9 @@
 // BusHealthStage: the bus report, judged by hand from DroneCAN trackers on the shipped configuration.
 #include "threads/can_interface/bus_health_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+#include "source_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>

@@ -4,6 +4,7 @@
 #include "lfc/mcap/mcap.hpp"
 #include "logger/flight_logger.hpp"
 #include "mcap_core.hpp"
+#include "source_dir.hpp"
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "nav_msgs/msg/Odometry.h"

@@ -1,7 +1,10 @@
 // OutputStage: what the CAN interface sends, decided by hand on the shipped configuration.
 #include "threads/can_interface/output_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+
 #include "lfc/can/dronecan/frames.hpp"
+#include "source_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,9 @@
 // PositionStage: the position loop's work, driven by hand on the shipped configuration.
 #include "threads/position_loop/position_stage.hpp"
 
+#include "lfc/lfcd/daemon_config.hpp"
+#include "source_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -9,12 +9,8 @@
 // (capture_realtime_ns is the sender's CLOCK_REALTIME stamp, carried as received).
 // "Unset" is written down per field; a default-constructed value is a valid "nothing yet".
 
-#include "lfc/common/eigen_edge.hpp"
-#include "lfc/mocap/filter.hpp"
 #include "lfc/common/values.hpp"
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
+#include "lfc/mocap/filter.hpp"  // MocapCounters (rt/lfc/health)
 
 #include <array>
 #include <cstddef>
@@ -23,21 +19,7 @@
 
 namespace lfc::dds {
 
-/// A fixed-capacity, NUL-terminated text field (reasons, names) that keeps values trivially
-/// copyable. Longer input is truncated. RT-safe.
-template <std::size_t N>
-struct FixedText {
-  std::array<char, N> chars{};
-  FixedText() = default;
-  FixedText(std::string_view s) { assign(s); }  // NOLINT: implicit on purpose
-  void assign(std::string_view s) noexcept {
-    const std::size_t n = s.size() < N - 1 ? s.size() : N - 1;
-    for (std::size_t i = 0; i < n; ++i) chars[i] = s[i];
-    chars[n] = '\0';
-  }
-  [[nodiscard]] std::string_view view() const noexcept { return {chars.data()}; }
-  [[nodiscard]] bool empty() const noexcept { return chars[0] == '\0'; }
-};
+using lfc::FixedText;  // values.hpp
 
 // One processed mocap pose of the vehicle's rigid body is lfc::MocapState (values.hpp): the
 // processor writes it, the mocap thread hands it on as it is.
@@ -49,63 +31,28 @@ using lfc::Obstacle;
 using lfc::ObstacleSet;
 using lfc::ObstacleShape;
 
-/// The command kinds (values = lfc_msgs::msg::Command_Constants).
-enum class CommandKind : std::uint8_t {
-  Unknown = 0,
-  Arm = 1,
-  Disarm = 2,
-  Takeoff = 3,
-  Land = 4,
-  StartTrajectory = 5,
-  StopTrajectory = 6,
-  Kill = 7,
-};
-[[nodiscard]] std::string_view to_string(CommandKind k) noexcept;
-/// Parses "arm", "takeoff", "start_trajectory"...; Unknown when not a kind.
-[[nodiscard]] CommandKind command_kind_from_string(std::string_view s) noexcept;
-
-/// A command that passed validation, for the daemon's state machine.
-struct CommandRequest {
-  std::uint32_t request_id = 0;
-  std::uint64_t client_id = 0;       // the sender; 0 = none (refused by the replay guard)
-  std::int64_t stamp_ns = 0;         // the sender's CLOCK_REALTIME stamp; to_msg() stamps now when 0
-  CommandKind kind = CommandKind::Unknown;
-  std::uint8_t raw_kind = 0;         // as received (Unknown kinds keep their number here)
-  double altitude_m = 0.0;           // Takeoff
-  FixedText<65> trajectory;          // StartTrajectory
-  Eigen::Vector3d target_W_m = Eigen::Vector3d::Zero();  // StartTrajectory
-  double speed_mps = 0.0;            // StartTrajectory
-  double duration_s = 0.0;           // StartTrajectory; 0 = until stopped
-  std::int64_t receive_stamp_ns = 0;
-};
-
-struct CommandAckOut {
-  std::uint32_t request_id = 0;
-  std::uint64_t client_id = 0;
-  std::uint8_t raw_kind = 0;
-  bool accepted = false;
-  FixedText<129> reason;  // empty when accepted
-};
+// Commands and their acks are lfc::command::CommandRequest / CommandAck (lfc/command/command.hpp):
+// conversions.hpp converts them at the DDS edge.
 
 /// Vehicle state for rt/lfc/odom (nav_msgs/msg/Odometry).
 struct StateOut {
   std::int64_t stamp_ns = 0;
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();  // published in B as ROS requires
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();
+  Vec3 pos_W_m{};
+  Vec3 vel_W_mps{};  // published in B as ROS requires
+  Quat q_WB = kIdentityQuat;
+  Vec3 omega_B_radps{};
 };
 
 /// rt/lfc/reference (lfc_msgs/msg/Reference).
 struct ReferenceOut {
   std::int64_t stamp_ns = 0;
-  Eigen::Vector3d pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vel_W_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_W_mps2 = Eigen::Vector3d::Zero();
+  Vec3 pos_W_m{};
+  Vec3 vel_W_mps{};
+  Vec3 acc_W_mps2{};
   double yaw_rad = 0.0;
-  Eigen::Vector3d ideal_pos_W_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ideal_vel_W_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d obstacle_vel_W_mps = Eigen::Vector3d::Zero();
+  Vec3 ideal_pos_W_m{};
+  Vec3 ideal_vel_W_mps{};
+  Vec3 obstacle_vel_W_mps{};
   std::uint32_t obstacles_in_zone = 0;
 };
 
@@ -113,8 +60,8 @@ struct ReferenceOut {
 struct SetpointOut {
   std::int64_t stamp_ns = 0;
   double thrust_N = 0.0;
-  Eigen::Quaterniond q_WB_des = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d force_W_N = Eigen::Vector3d::Zero();
+  Quat q_WB_des = kIdentityQuat;
+  Vec3 force_W_N{};
   double yaw_rate_radps = 0.0;
   bool saturated = false;
 };
