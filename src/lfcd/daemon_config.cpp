@@ -68,6 +68,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
                                                    std::to_string(static_cast<int>(c.flight.ahrs_late_ms)) + ")");
   }
   c.telemetry = root.has("telemetry") ? telemetry_config_from_section(root.section("telemetry")) : TelemetryConfig{};
+  c.logging = root.has("logging") ? logging_config_from_section(root.section("logging")) : LoggingConfig{};
   if (root.has("reference")) c.reference = reference_config_from_section(root.section("reference"));
   c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
   c.stats_file = root.text("stats_file", "");

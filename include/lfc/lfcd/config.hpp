@@ -68,6 +68,22 @@ struct TelemetryConfig {
   static const std::array<config::NumberKey<TelemetryConfig>, 2>& number_keys();
 };
 
+/// The onboard flight log (src/lfcd/logger/flight_logger.hpp): one MCAP per flight, from
+/// pre_arm_s before arming to post_disarm_s after disarming.
+struct LoggingConfig {
+  bool enabled = true;
+  std::string folder = "/var/log/lfc";  ///< created when missing; a relative path is the daemon's cwd's
+  double pre_arm_s = 5.0;       ///< kept in memory while disarmed, written when the vehicle arms
+  double post_disarm_s = 5.0;   ///< logged on after disarming (a re-arm meanwhile continues the file)
+  double max_file_mb = 1024.0;  ///< a file reaching it is closed: rotate: next part, else logging stops
+  bool rotate = true;
+  double keep_files = 100;      ///< retention: the oldest flight logs beyond this many are deleted (0: keep all)
+  double min_free_mb = 200;     ///< free space under this: no new file, logging stops with a warning
+
+  /// The number keys of the logging section with their ranges (loading uses this one table).
+  static const std::array<config::NumberKey<LoggingConfig>, 5>& number_keys();
+};
+
 struct ReferenceConfig {
   double takeoff_speed_mps = 0.5;  ///< climb rate of the TAKEOFF reference
   double yaw_rad = 0.0;            ///< heading held in every state (ENU, from +x)
@@ -84,6 +100,7 @@ flight::LevelDescent::Config descent_config_from_section(const config::Section& 
                                                          double mass_kg);
 CanConfig can_config_from_section(const config::Section& s);
 TelemetryConfig telemetry_config_from_section(const config::Section& s);
+LoggingConfig logging_config_from_section(const config::Section& s);
 ReferenceConfig reference_config_from_section(const config::Section& s);
 
 }  // namespace lfc::lfcd

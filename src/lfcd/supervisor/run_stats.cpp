@@ -98,6 +98,8 @@ Json to_json(const RunStats& r) {
                       {"arrays_accepted", r.obstacles.arrays_accepted},
                       {"arrays_rejected", r.obstacles.arrays_rejected},
                       {"bodies", std::move(bodies)}};
+  doc["published"] = r.published;
+  doc["onboard_log"] = r.onboard_log;
   return doc;
 }
 
