@@ -10,10 +10,10 @@ mapfile -t registered < <(printf '%s\n' "$@" | sort)
 dups=$(printf '%s\n' "${documented[@]}" | uniq -d)
 [ -z "$dups" ] || { echo "FAIL: $doc names these tests twice: $dups"; fail=1; }
 for t in "${registered[@]}"; do
-  printf '%s\n' "${documented[@]}" | grep -qx "$t" || { echo "FAIL: $t is registered but has no row in $doc"; fail=1; }
+  grep -qx -- "$t" <<<"$(printf "%s\n" "${documented[@]}")" || { echo "FAIL: $t is registered but has no row in $doc"; fail=1; }
 done
 for t in "${documented[@]}"; do
-  printf '%s\n' "${registered[@]}" | grep -qx "$t" || { echo "FAIL: $doc names $t, which is not a registered test"; fail=1; }
+  grep -qx -- "$t" <<<"$(printf "%s\n" "${registered[@]}")" || { echo "FAIL: $doc names $t, which is not a registered test"; fail=1; }
   kind=${t##*.}
   grep -qE "^#   $kind( |$)" "$here/e2e/check_flight.sh" || { echo "FAIL: $t: check_flight.sh's header does not describe kind $kind"; fail=1; }
 done
