@@ -1,12 +1,11 @@
-# lfc::rt: real-time runtime (threads, lock-free buffers, deadline monitor, RT logging).
-# No DDS or CAN dependency; spdlog only for the log drain and start-up warnings.
+# lfc::rt: real-time runtime (threads, lock-free buffers, deadline monitor).
+# No DDS or CAN dependency; spdlog only for start-up warnings.
 add_library(lfc_rt
   alloc_guard.cpp
   deadline_monitor.cpp
   event.cpp
   histogram.cpp
   monitor_board.cpp
-  rt_log.cpp
   thread.cpp
 )
 add_library(lfc::rt ALIAS lfc_rt)

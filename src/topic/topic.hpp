@@ -12,7 +12,7 @@
 #include "lfc/mcap/mcap.hpp"
 #include "lfc/mcap/ros2.hpp"
 #include "lfc/dds/security.hpp"
-#include "lfc/dds/type_registry.hpp"
+#include "lfc/topic/type_registry.hpp"
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"

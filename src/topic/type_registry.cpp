@@ -1,7 +1,7 @@
 // The type table and the field walker behind it. One `fields(v, m)` per message lists its
 // members in IDL order; visitors (text, CSV, example filling) walk any message through it, so a
 // field's name is written down once.
-#include "lfc/dds/type_registry.hpp"
+#include "lfc/topic/type_registry.hpp"
 
 #include "lfc/common/json.hpp"
 #include "lfc/dds/idl_text.hpp"

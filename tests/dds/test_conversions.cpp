@@ -1,7 +1,7 @@
 // Conversions at the DDS boundary: stamps, poses, odometry frames, obstacles (with their
 // checks), commands and acks, and the type registry's text/CSV output.
 #include "lfc/dds/conversions.hpp"
-#include "lfc/dds/type_registry.hpp"
+#include "lfc/topic/type_registry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include "lfc/dds/entities.hpp"
 #include "lfc/dds/obstacle_input.hpp"
 #include "lfc/dds/telemetry_publisher.hpp"
-#include "lfc/dds/type_registry.hpp"
+#include "lfc/topic/type_registry.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 #include "lfc/dds/config.hpp"
 #include "lfc/mcap/mcap.hpp"
 #include "lfc/dds/mocap_reader.hpp"
-#include "lfc/dds/type_registry.hpp"
+#include "lfc/topic/type_registry.hpp"
 #include "mcap_core.hpp"
 #include "test_support.hpp"
 

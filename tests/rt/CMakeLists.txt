@@ -1,7 +1,6 @@
 lfc_test(test_rt_buffers SOURCES test_spsc_queue.cpp test_latest_value.cpp LIBS lfc::rt TIMEOUT 120)
 lfc_test(test_rt_monitor SOURCES test_deadline_monitor.cpp LIBS lfc::rt TIMEOUT 120)
 lfc_test(test_rt_thread SOURCES test_thread.cpp LIBS lfc::rt TIMEOUT 120)
-lfc_test(test_rt_log SOURCES test_rt_log.cpp LIBS lfc::rt TIMEOUT 120)
 lfc_test(test_rt_alloc_guard SOURCES test_alloc_guard.cpp LIBS lfc::rt lfc::rt_alloc_guard TIMEOUT 120)
 
 # Benchmarks: a short run as a CTest entry labelled bench (no timing assertions); run the binary

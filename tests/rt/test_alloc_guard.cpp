@@ -13,7 +13,6 @@
 #include "lfc/rt/deadline_monitor.hpp"
 #include "lfc/rt/event.hpp"
 #include "lfc/rt/latest_value.hpp"
-#include "lfc/rt/rt_log.hpp"
 #include "lfc/rt/spsc_queue.hpp"
 #include "lfc/rt/thread.hpp"
 #include "stress_scale.hpp"
@@ -125,7 +124,6 @@ TEST_F(AllocGuardTest, RuntimePrimitivesDoNotAllocate) {
   mc.name = "m";
   mc.period_ns = 1'000'000;
   auto monitor = std::make_unique<lfc::rt::ThreadMonitor>(mc);
-  auto channel = std::make_unique<lfc::rt::RtLogChannel>("c");
   guard::arm();
   {
     const RtSectionGuard rt;
@@ -143,7 +141,6 @@ TEST_F(AllocGuardTest, RuntimePrimitivesDoNotAllocate) {
       s.end_ns = s.planned_ns + 100;
       monitor->record(s);
       (void)monitor->check();
-      (void)channel->info("cycle {} {:.1f} {}", i, 0.5, "text");
     }
   }
   EXPECT_EQ(guard::counters().violations, 0u);
