@@ -200,6 +200,9 @@ dds:
   # signed) stops lfcd at start with the file and the reason, exit status 2.
   # security:
   #   enclave: /etc/lfc/enclaves/lfc   # the vehicle's enclave folder (relative: beside this file)
+  #   mocap: protected                 # protected: poses only from the keystore's mocap enclave;
+  #                                    # open: mocap and obstacle bodies read without security, for
+  #                                    # a driver outside the keystore (lfc-keystore init --mocap open)
 
 # JSON statistics written at exit ("" = none): deadline misses, mocap-to-CAN latency, mission
 # tracking figures, allocation-guard violations.

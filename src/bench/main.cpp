@@ -300,7 +300,8 @@ int run(const Options& opt) {
                                                                backend, lfcd.can_bus.interface, lfcd.can_bus.mcast,
                                                                lfcd.dds.qos_file,
                                                                lfcd.dds.topics.mocap_pose, lfcd.dds.domain_id,
-                                                               setup.dds.enclave});
+                                                               // lfcd's mocap open: a driver outside the keystore
+                                                               lfcd.dds.mocap_open ? std::string() : setup.dds.enclave});
     } catch (const can::CanError& e) {
       if (backend == CanBackend::udp_multicast) throw std::runtime_error(std::string("stage B: ") + e.what());
       throw std::runtime_error(std::string("stage B with --can-backend socketcan needs SocketCAN: ") + e.what() +

@@ -84,6 +84,10 @@ DdsConfig DdsConfig::from_section(const Section& dds) {
     } catch (const SecurityError& e) {
       throw sec.error("enclave", std::string("refused: ") + e.what());
     }
+    // Where the vehicle's pose and the obstacle bodies come from: the secure participant
+    // (protected: only the keystore's mocap enclave) or a second, unauthenticated participant
+    // (open: any mocap driver on the network, as the keystore's --mocap open allows).
+    c.mocap_open = sec.choice("mocap", "protected", {"protected", "open"}) == "open";
     sec.finish();
   }
   dds.finish();

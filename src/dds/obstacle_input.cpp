@@ -90,7 +90,8 @@ struct ObstacleInput::BodyReader {
   geometry_msgs::msg::PoseStamped msg;
 };
 
-ObstacleInput::ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
+ObstacleInput::ObstacleInput(Participant& p, Participant& mocap_p, const std::string& array_topic,
+                             const ObstacleInputConfig& cfg,
                              const mocap::MocapConfig& body_filter)
     : cfg_(cfg),
       merge_(body_shapes(cfg), body_filter, static_cast<std::int64_t>(cfg.body_timeout_ms * 1e6)) {
@@ -100,7 +101,7 @@ ObstacleInput::ObstacleInput(Participant& p, const std::string& array_topic, con
     array_msg_.obstacles().reserve(kMaxObstacles);
   }
   if (cfg_.reads_bodies()) {
-    for (const auto& b : cfg_.bodies) body_readers_.push_back(std::make_unique<BodyReader>(p, b.topic));
+    for (const auto& b : cfg_.bodies) body_readers_.push_back(std::make_unique<BodyReader>(mocap_p, b.topic));
   }
 }
 

@@ -72,6 +72,10 @@ void print_resolved(const std::string& path, const DaemonConfig& c) {
   std::printf("  dds.qos_file: %s (domain %d, mocap on %s)\n", c.dds.qos_file.c_str(), c.dds.domain_id,
               c.dds.topics.mocap_pose.c_str());
   std::printf("  dds.security.enclave: %s\n", c.dds.enclave.empty() ? "none (DDS unauthenticated)" : c.dds.enclave.c_str());
+  if (!c.dds.enclave.empty()) {
+    std::printf("  dds.security.mocap: %s\n", c.dds.mocap_open ? "open (mocap and obstacle bodies unauthenticated)"
+                                                               : "protected (the keystore's mocap enclave only)");
+  }
   std::printf("  output %s on %s\n", to_string(c.output_mode),
               c.can.backend == CanBackend::kMemory ? "the in-memory CAN bus"
                                                    : can::parse_bus_name(c.can.interface).describe().c_str());
@@ -145,7 +149,9 @@ int run(int argc, char** argv) {
   spdlog::info("{}: mission {} ({} s), vehicle {}, output {} on {}, {}", config_path, cfg.mission_name,
                cfg.mission_duration_s, cfg.vehicle.name, to_string(cfg.output_mode),
                memory_bus_mode ? std::string("the in-memory CAN bus") : can::parse_bus_name(cfg.can.interface).describe(),
-               cfg.dds.enclave.empty() ? std::string("DDS unauthenticated") : "DDS Security enclave " + cfg.dds.enclave);
+               cfg.dds.enclave.empty() ? std::string("DDS unauthenticated")
+                                       : "DDS Security enclave " + cfg.dds.enclave +
+                                             (cfg.dds.mocap_open ? ", mocap open (unauthenticated)" : ", mocap protected"));
   if (memory_bus_mode) {
     spdlog::warn("can.backend memory: CAN frames go to an in-process listener, not to a vehicle "
                  "(benchmark mode, docs/benchmarks.md)");
@@ -208,13 +214,23 @@ int run(int argc, char** argv) {
   FlightLogger flight_logger(cfg, reference);
   dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file, nullptr, cfg.dds.enclave);
   participant.set_tap(&flight_logger);
-  dds::MocapReader mocap_reader(participant, cfg.dds.topics.mocap_pose, cfg.dds.mocap);
+  // dds.security.mocap open: the poses come through a second participant without security (any
+  // mocap driver on the network reaches it; commands and telemetry stay on the secure one).
+  std::unique_ptr<dds::Participant> open_participant;
+  if (cfg.dds.mocap_open) {
+    open_participant = std::make_unique<dds::Participant>(cfg.dds.domain_id, cfg.dds.qos_file);
+    open_participant->set_tap(&flight_logger);
+    spdlog::warn("dds.security.mocap open: {} and the obstacle bodies are read without authentication",
+                 cfg.dds.topics.mocap_pose);
+  }
+  dds::Participant& mocap_participant = open_participant ? *open_participant : participant;
+  dds::MocapReader mocap_reader(mocap_participant, cfg.dds.topics.mocap_pose, cfg.dds.mocap);
 
   // The four stages and their threads.
   ReferenceGenerator generator(cfg, {mocap, bus, supervisor, obstacles, commands, answers, transitions, reference, metrics});
   PositionLoop position(cfg, reference, command);
   CanInterface can_if(cfg, node, command, output_override, bus, stage_queue.get());
-  CommandIo command_io(participant, cfg, commands, answers, obstacles, output_override, wake_can);
+  CommandIo command_io(participant, mocap_participant, cfg, commands, answers, obstacles, output_override, wake_can);
   rt::RtThread can_thread(cfg.can_thread, [&can_if](rt::CycleContext& c) { can_if.cycle(c); },
                           cfg.output_mode == OutputMode::kAttitude ? &wake_can : nullptr);
   rt::RtThread position_thread(cfg.position_thread, [&position](rt::CycleContext& c) { position.cycle(c); },

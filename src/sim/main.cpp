@@ -222,7 +222,12 @@ int run(int argc, char** argv) {
 
   lfc::dds::load_qos_profiles(cfg.dds.qos_file);
   lfc::dds::Participant participant(cfg.dds.domain_id, cfg.dds.qos_file, nullptr, cfg.dds.enclave);
-  lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> pose_writer(participant, cfg.dds.topics.mocap_pose,
+  // dds.security.mocap open: the poses go out as a mocap driver outside the keystore sends them,
+  // from a participant without security (the obstacle array stays on the secure one).
+  std::unique_ptr<lfc::dds::Participant> open_participant;
+  if (cfg.dds.mocap_open) open_participant = std::make_unique<lfc::dds::Participant>(cfg.dds.domain_id, cfg.dds.qos_file);
+  lfc::dds::Participant& mocap_participant = open_participant ? *open_participant : participant;
+  lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> pose_writer(mocap_participant, cfg.dds.topics.mocap_pose,
                                                                           lfc::dds::QosClass::Stream);
   std::unique_ptr<lfc::dds::Writer<lfc_msgs::msg::ObstacleArrayPubSubType>> obstacle_writer;
   if (publish_array) {
@@ -235,7 +240,7 @@ int run(int argc, char** argv) {
   if (publish_bodies) {
     for (const auto& b : obstacle_out.bodies) {
       body_writers.push_back(std::make_unique<lfc::dds::Writer<geometry_msgs::msg::PoseStampedPubSubType>>(
-          participant, b.topic, lfc::dds::QosClass::Stream));
+          mocap_participant, b.topic, lfc::dds::QosClass::Stream));
       body_obstacle.push_back(b.shape.id - 1);
       const lfc::guidance::ObstacleState o = cfg.scenario.obstacles[b.shape.id - 1].sample(0.0);
       if (std::abs(o.radius_m - b.shape.radius_m) > 1e-9 || std::abs(o.zone_radius_m - b.shape.detection_radius_m) > 1e-9) {
@@ -296,7 +301,7 @@ int run(int argc, char** argv) {
   std::fprintf(stderr, "lfc-sim: %s on %s, mocap %s at %.0f Hz (+%.1f ms), %zu obstacle(s), %zu scheduled fault(s), %s\n",
                cfg.scenario.vehicle.name.c_str(), cfg.can.interface.c_str(), cfg.dds.topics.mocap_pose.c_str(),
                cfg.mocap.rate_hz, cfg.mocap.latency_ms, cfg.scenario.obstacles.size(), cfg.faults.size(),
-               participant.security_summary().c_str());
+               (participant.security_summary() + (cfg.dds.mocap_open ? ", mocap open (unauthenticated)" : "")).c_str());
   std::fprintf(stderr, "lfc-sim: obstacles as %s%s%s, %s\n", publish_array ? cfg.dds.topics.obstacles.c_str() : "",
                publish_array && publish_bodies ? " and " : "",
                publish_bodies ? (std::to_string(body_writers.size()) + " mocap bod" + (body_writers.size() == 1 ? "y" : "ies")).c_str() : "",

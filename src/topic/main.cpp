@@ -22,6 +22,7 @@ const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos
   hz TOPIC [--duration S] [--window S] [--type T] [--timeout S]
                                            rate, min/max interval, jitter (printed every second)
   pub TOPIC --pose X Y Z [--yaw-deg D] [--rate HZ] [--count N] [--frame-id F]
+            [--wait-subscribers N [--timeout S]]
                                            test pose (geometry_msgs/msg/PoseStamped, stamped now)
   pub TOPIC --command KIND [--altitude M] [--trajectory NAME] [--target X Y Z] [--speed MPS]
             [--duration S] [--request-id N] [--client-id N] [--ack-timeout S]

@@ -10,9 +10,16 @@ int pub_pose(Context& c, Args& a, const std::string& topic, const std::vector<st
   const double rate = a.number("--rate", 100, 0.1, 10000);
   const auto count = static_cast<long>(a.number("--count", 0, 0, 1e12));
   const std::string frame = a.text("--frame-id", c.cfg.world_frame_id);
+  const auto subs = static_cast<int>(a.number("--wait-subscribers", 0, 0, 100));
+  const double timeout = a.number("--timeout", 10, 0.1, 3600);
   a.rest();
   c.start();
-  Writer<geometry_msgs::msg::PoseStampedPubSubType> w(*c.participant, topic, qos_for_topic(c, topic, ""));
+  const QosClass qc = qos_for_topic(c, topic, "");
+  Writer<geometry_msgs::msg::PoseStampedPubSubType> w(*c.participant, topic, qc);
+  if (subs > 0 && !wait_matched(w.status(), subs, timeout)) {
+    check_qos(w.status(), topic);
+    throw ToolError("fewer than " + std::to_string(subs) + " subscribers on " + topic + " within " + Args::fmt(timeout) + " s");
+  }
   geometry_msgs::msg::PoseStamped m;
   const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);

@@ -20,6 +20,8 @@
 //       max_altitude_m: 3.0
 //     security:                           # DDS Security (lfc/dds/security.hpp); absent: unauthenticated
 //       enclave: /etc/lfc/enclaves/lfc    # an lfc-keystore enclave folder, checked at load
+//       mocap: protected                  # protected | open: mocap and obstacle bodies read by an
+//                                         # unauthenticated second participant (docs/dds.md)
 
 #include "lfc/common/config.hpp"
 #include "lfc/command/validator.hpp"
@@ -59,6 +61,11 @@ struct DdsConfig {
   /// dds.security.enclave: the enclave folder (absolute after loading, checked by
   /// load_enclave()); "" = no DDS Security ("DDS unauthenticated" in the start-up line).
   std::string enclave;
+  /// dds.security.mocap open: the mocap pose and the obstacle bodies' poses are read through a
+  /// second participant without security, so a mocap driver outside the keystore reaches lfcd
+  /// (Fast DDS 2.9.1 never matches an unauthenticated writer with a secure participant, even on
+  /// a topic its governance leaves open). false (protected): everything on the secure one.
+  bool mocap_open = false;
 
   /// Defaults (domain 0, the source tree's config/qos/lfc_qos.xml).
   static DdsConfig defaults();

@@ -67,10 +67,15 @@ ObstacleInputConfig obstacle_input_config_from_section(const lfc::config::Sectio
 
 class ObstacleInput {
  public:
-  /// The array reader exists when cfg.reads_array(), one pose reader per body when
-  /// cfg.reads_bodies().
-  ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
+  /// The array reader exists when cfg.reads_array() (on `p`), one pose reader per body when
+  /// cfg.reads_bodies() (on `mocap_p`, the participant the vehicle's own pose comes through:
+  /// `p` itself, or the unauthenticated one of dds.security.mocap open).
+  ObstacleInput(Participant& p, Participant& mocap_p, const std::string& array_topic, const ObstacleInputConfig& cfg,
                 const mocap::MocapConfig& body_filter);
+  /// Everything on `p`.
+  ObstacleInput(Participant& p, const std::string& array_topic, const ObstacleInputConfig& cfg,
+                const mocap::MocapConfig& body_filter)
+      : ObstacleInput(p, p, array_topic, cfg, body_filter) {}
   ~ObstacleInput();
   ObstacleInput(const ObstacleInput&) = delete;
   ObstacleInput& operator=(const ObstacleInput&) = delete;

@@ -11,11 +11,11 @@
 
 namespace lfc::lfcd {
 
-CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands,
+CommandIo::CommandIo(dds::Participant& participant, dds::Participant& mocap_participant, const DaemonConfig& config, CommandQueue& commands,
                      AnswerQueue& answers, rt::LatestValue<ObstacleSet>& obstacles,
                      rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
     : commands_in_(participant, config.dds.topics, command::CommandLimits{}),
-      obstacles_in_(participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
+      obstacles_in_(participant, mocap_participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
       mission_name_(config.mission_name),
       commands_(commands),
       answers_(answers),

@@ -36,7 +36,9 @@ namespace lfc::lfcd {
 
 class CommandIo {
  public:
-  CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands, AnswerQueue& answers,
+  /// `mocap_participant`: where the obstacle bodies' poses are read (`participant`, or the
+  /// unauthenticated one of dds.security.mocap open).
+  CommandIo(dds::Participant& participant, dds::Participant& mocap_participant, const DaemonConfig& config, CommandQueue& commands, AnswerQueue& answers,
             rt::LatestValue<ObstacleSet>& obstacles, rt::LatestValue<OutputOverride>& override_out,
             rt::Event& can_wake);
   ~CommandIo();

@@ -13,8 +13,10 @@
 #          command (client, request id) sent again by another process is rejected as a replay;
 #   phase 2 (domain 151, mcast:31, lfc-sim with the mocap enclave as the vehicle): the operator
 #          arms, takes off to hold and lands (SIL), on the authenticated mocap;
-#   phase 3 (domain 152, mcast:32, a keystore made with --mocap open): a participant without
-#          security cannot command lfcd, nor (Fast DDS 2.9.1, see below) feed it poses.
+#   phase 3 (domain 152, mcast:32, a keystore made with --mocap open, lfcd's mocap protected):
+#          Fast DDS 2.9.1's secure participant does not match a pose writer without security;
+#   phase 4 (the same, lfcd with dds.security.mocap open): a pose writer without security
+#          reaches lfcd (its second, unauthenticated participant), and still cannot command it.
 # Label unit: any kernel (UDP DroneCAN, no vcan), domains 150-152 and buses mcast:30-32 only.
 . "$(dirname "$0")/security_common.sh"
 ks=$tmp/ks
@@ -166,6 +168,32 @@ lfcd_pid=$!
 pids+=("$lfcd_pid")
 wait_log "$tmp/lfcd3.log" 'threads up' 60
 topic --domain 152 pub rt/vrpn_mocap/lfc1/pose --pose 0 0 1 --rate 100 --count 200 > "$tmp/open_pose.out" 2>&1
+kill -TERM "$lfcd_pid"
+wait "$lfcd_pid"
+received=$(jq -r '.mocap.received' "$tmp/stats-152.json" 2>/dev/null)
+# Debian 12's Fast DDS 2.9.1 does not honour allow_unauthenticated_participants (eProsima/Fast-DDS
+# PR 3385 came later): the secure participant never matches a driver without security, even on
+# the topic the governance leaves open. That is why dds.security.mocap open reads the poses
+# through a second participant (phase 4). When this fails, Fast DDS has learnt it: docs/dds.md
+# and this check say what to change.
+check "mocap open in the keystore only: on Fast DDS 2.9.1 the secure participant does not match a driver without security (received: $received)" \
+  "[ '$received' = 0 ]"
+
+# --- phase 4: the same keystore, lfcd with dds.security.mocap open (domain 152, mcast:32) --------
+secure_config lfcd.yaml 152 mcast:32 "$open_ks/enclaves/veh" "$tmp/lfcd4.yaml"
+sed -i "s#^    enclave: $open_ks/enclaves/veh\$#&\n    mocap: open#" "$tmp/lfcd4.yaml"
+"$bin/lfcd" --check-config "$tmp/lfcd4.yaml" > "$tmp/check4.out" 2>&1
+rc=$?
+check "lfcd --check-config names the open mocap (exit $rc)" \
+  "[ $rc = 0 ] && grep -qF 'dds.security.mocap: open' $tmp/check4.out"
+rm -f "$tmp/stats-152.json"
+"$bin/lfcd" --config "$tmp/lfcd4.yaml" > "$tmp/lfcd4.log" 2>&1 &
+lfcd_pid=$!
+pids+=("$lfcd_pid")
+wait_log "$tmp/lfcd4.log" 'threads up' 60
+check "lfcd's start-up line says the mocap is open (unauthenticated)" \
+  "grep -qF 'mocap open (unauthenticated)' $tmp/lfcd4.log && grep -qF 'read without authentication' $tmp/lfcd4.log"
+topic --domain 152 pub rt/vrpn_mocap/lfc1/pose --pose 0 0 1 --rate 100 --count 200 --wait-subscribers 1 > "$tmp/open_pose4.out" 2>&1
 topic --domain 152 pub rt/lfc/command --command arm --timeout 5 --ack-timeout 3 > "$tmp/open_arm.out" 2>&1
 rc=$?
 check "mocap open: a participant without security still cannot command (exit $rc)" \
@@ -173,16 +201,14 @@ check "mocap open: a participant without security still cannot command (exit $rc
 kill -TERM "$lfcd_pid"
 wait "$lfcd_pid"
 received=$(jq -r '.mocap.received' "$tmp/stats-152.json" 2>/dev/null)
-# Debian 12's Fast DDS 2.9.1 does not honour allow_unauthenticated_participants (eProsima/Fast-DDS
-# PR 3385 came later): a driver without security is not matched even on the open mocap topic.
-# docs/dds.md says so; when this fails, Fast DDS has learnt it: update the docs and this check.
-check "mocap open: on Fast DDS 2.9.1 a driver without security is still not matched (received: $received)" \
-  "[ '$received' = 0 ]"
+accepted=$(jq -r '.mocap.accepted' "$tmp/stats-152.json" 2>/dev/null)
+check "mocap open: a driver without security reaches lfcd (received: $received, accepted: $accepted)" \
+  "[ '${received:-0}' -gt 100 ] 2>/dev/null && [ '${accepted:-0}' -gt 100 ] 2>/dev/null"
 
 if [ $fail != 0 ]; then
   for f in open.out view.out view_cmd.out view_mode.out forged.out op1.out op2.out fly.out old.log foreign.log; do
     echo "--- $f"; tail -5 "$tmp/$f"
   done
-  echo "--- lfcd"; tail -20 "$tmp/lfcd.log"; echo "--- lfcd2"; tail -20 "$tmp/lfcd2.log"; echo "--- lfcd3"; tail -10 "$tmp/lfcd3.log"; echo "--- sim"; tail -10 "$tmp/sim.log"
+  echo "--- lfcd"; tail -20 "$tmp/lfcd.log"; echo "--- lfcd2"; tail -20 "$tmp/lfcd2.log"; echo "--- lfcd3"; tail -10 "$tmp/lfcd3.log"; echo "--- lfcd4"; tail -10 "$tmp/lfcd4.log"; echo "--- sim"; tail -10 "$tmp/sim.log"
 fi
 exit $fail

@@ -75,6 +75,15 @@ finish() {  # copies the flight's files (not its FIFOs) to OUT_DIR and removes t
   [ -z "${LFC_SIL_WORK_DIR:-}" ] && rm -rf "$out"
 }
 trap finish EXIT
+# Stopped from outside (ctest's timeout, ^C): lfcd, lfc-sim and the tools go with it, so no
+# vehicle keeps flying on the bus and the domain for the next flight to meet.
+abort() {
+  trap - TERM INT HUP
+  local j
+  for j in $(jobs -p); do kill -KILL "$j" 2>/dev/null; done
+  exit 143
+}
+trap abort TERM INT HUP
 cd "$root"
 scenario=${LFC_SIL_SCENARIO:-experiment_arc}
 end=${LFC_SIL_END:-land}
