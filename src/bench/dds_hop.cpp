@@ -85,25 +85,18 @@ HopSubscriber::HopSubscriber(dds::Participant& p, const std::string& topic, cons
                              std::int64_t limit_us)
     : reader_(p, topic, dds::QosClass::Stream),
       hist_(limit_us),
+      waiter_(reader_.get()),
       thread_(event_mode(thread), rt::WaitingBody{[this](rt::CycleContext& ctx, std::int64_t timeout) { cycle(ctx, timeout); },
-                                                  [this] { wake_.set_trigger_value(true); }}) {
-  namespace fdds = eprosima::fastdds::dds;
-  fdds::StatusCondition& cond = reader_.get()->get_statuscondition();
-  cond.set_enabled_statuses(fdds::StatusMask::data_available());
-  waitset_.attach_condition(cond);
-  waitset_.attach_condition(wake_);
-  active_.reserve(4);
+                                                  [this] { waiter_.wake(); }}) {
   sample_.header().frame_id().reserve(64);
 }
 
 HopSubscriber::~HopSubscriber() {
   stop();
-  waitset_.detach_condition(wake_);
-  waitset_.detach_condition(reader_.get()->get_statuscondition());
 }
 
 void HopSubscriber::start() {
-  wake_.set_trigger_value(false);
+  waiter_.clear_wake();
   thread_.start();
 }
 
@@ -111,10 +104,8 @@ void HopSubscriber::stop() noexcept { thread_.stop(); }
 
 void HopSubscriber::cycle(rt::CycleContext& ctx, std::int64_t timeout_ns) noexcept {
   const std::int64_t wait_start = lfc::mono_now_ns();
-  active_.clear();
-  const eprosima::fastrtps::Duration_t timeout(static_cast<std::int32_t>(timeout_ns / kNsPerS),
-                                               static_cast<std::uint32_t>(timeout_ns % kNsPerS));
-  const bool woke = waitset_.wait(active_, timeout) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  const dds::SampleWaiter::Wake w = waiter_.wait(timeout_ns);
+  const bool woke = w == dds::SampleWaiter::Wake::Data || w == dds::SampleWaiter::Wake::Woken;
   ctx.woke_ns = lfc::mono_now_ns();
   ctx.planned_ns = woke ? ctx.woke_ns : wait_start + timeout_ns;
   ctx.event_timeout = !woke;

@@ -21,8 +21,7 @@
 #include "lfc/dds/entities.hpp"
 #include "lfc/rt/thread.hpp"
 
-#include <fastdds/dds/core/condition/GuardCondition.hpp>
-#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include "lfc/dds/sample_waiter.hpp"
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 
@@ -77,9 +76,7 @@ class HopSubscriber {
   UsHistogram hist_;
   std::atomic<bool> recording_{false};
   std::atomic<std::uint64_t> received_{0};
-  eprosima::fastdds::dds::WaitSet waitset_;
-  eprosima::fastdds::dds::GuardCondition wake_;
-  eprosima::fastdds::dds::ConditionSeq active_;
+  dds::SampleWaiter waiter_;
   geometry_msgs::msg::PoseStamped sample_;
   rt::RtThread thread_;  // last: its body uses the members above
 };

@@ -51,6 +51,7 @@ add_library(lfc_dds
   config.cpp
   entities.cpp
   mocap_reader.cpp
+  sample_waiter.cpp
   command_subscriber.cpp
   telemetry_publisher.cpp
   obstacle_input.cpp

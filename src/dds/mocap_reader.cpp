@@ -6,38 +6,22 @@
 namespace lfc::dds {
 
 MocapReader::MocapReader(Participant& p, const std::string& topic, const mocap::MocapConfig& cfg)
-    : reader_(p, topic, QosClass::Stream), processor_(cfg) {
-  fdds::StatusCondition& cond = reader_.get()->get_statuscondition();
-  cond.set_enabled_statuses(fdds::StatusMask::data_available());
-  waitset_.attach_condition(cond);
-  waitset_.attach_condition(wake_);
-  active_.reserve(4);
+    : reader_(p, topic, QosClass::Stream), processor_(cfg), waiter_(reader_.get()) {
   // Room for long frame ids, so a reused sample's string does not grow while flying.
   sample_.header().frame_id().reserve(64);
 }
 
-MocapReader::~MocapReader() {
-  waitset_.detach_condition(wake_);
-  waitset_.detach_condition(reader_.get()->get_statuscondition());
-}
+MocapReader::~MocapReader() = default;
 
-void MocapReader::wake() noexcept { wake_.set_trigger_value(true); }
+void MocapReader::wake() noexcept { waiter_.wake(); }
 
 MocapReader::Result MocapReader::wait_and_take(std::int64_t timeout_ns, MocapState& out) noexcept {
   Result r;
-  active_.clear();
-  const eprosima::fastrtps::Duration_t timeout(static_cast<std::int32_t>(timeout_ns / 1'000'000'000LL),
-                                 static_cast<std::uint32_t>(timeout_ns % 1'000'000'000LL));
-  const auto rc = waitset_.wait(active_, timeout);
-  if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT) return r;
-  if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    r.status = Status::Error;
-    return r;
-  }
-  if (wake_.get_trigger_value()) {
-    wake_.set_trigger_value(false);
-    r.status = Status::Woken;
-    return r;
+  switch (waiter_.wait(timeout_ns)) {
+    case SampleWaiter::Wake::Timeout: return r;
+    case SampleWaiter::Wake::Error: r.status = Status::Error; return r;
+    case SampleWaiter::Wake::Woken: r.status = Status::Woken; return r;
+    case SampleWaiter::Wake::Data: break;
   }
   bool accepted = false;
   while (reader_.take(sample_, info_)) {

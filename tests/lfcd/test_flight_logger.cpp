@@ -131,6 +131,32 @@ TEST_F(FlightLoggerTest, AFileReachingTheSizeLimitIsRotatedIntoTheNextPart) {
   EXPECT_LT(dropped, 400u);
 }
 
+TEST_F(FlightLoggerTest, ALaneTakesSamplesFromItsFirstThreadOnlyAndCountsAnyOther) {
+  FlightLogger logger(cfg, reference);
+  const int odom_id = logger.attach("rt/lfc/odom", "nav_msgs::msg::dds_::Odometry_", true, {false, false, 1});
+  const int pose_id = logger.attach("rt/vrpn_mocap/lfc1/pose", "geometry_msgs::msg::dds_::PoseStamped_", false, {false, false, 1});
+  logger.on_sample(odom_id, &odom);  // before start(): start-up code owns no lane afterwards
+  logger.start();
+  set_state(flight::State::kArmed);
+  std::thread telemetry([&] {
+    for (int i = 0; i < 5; ++i) logger.on_sample(odom_id, &odom);  // the telemetry lane's producer
+  });
+  telemetry.join();
+  for (int i = 0; i < 3; ++i) logger.on_sample(odom_id, &odom);  // a second producer on that lane
+  std::thread mocap([&] {
+    for (int i = 0; i < 4; ++i) logger.on_sample(pose_id, &pose);  // its own lane
+  });
+  mocap.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  logger.stop();
+  const json::Json s = logger.summary();
+  EXPECT_EQ(s["lanes"]["telemetry"]["refused_wrong_thread"], 3) << s.dump();
+  EXPECT_EQ(s["lanes"]["mocap"]["refused_wrong_thread"], 0) << s.dump();
+  EXPECT_EQ(s["topics"]["rt/lfc/odom"]["handed_over"], 9);
+  EXPECT_EQ(s["topics"]["rt/lfc/odom"]["logged"], 6) << "the one before start() and the telemetry thread's five";
+  EXPECT_EQ(s["topics"]["rt/vrpn_mocap/lfc1/pose"]["logged"], 4);
+}
+
 TEST_F(FlightLoggerTest, AFullDiskStopsTheLoggingWithAWarningNeverTheCaller) {
   cfg.logging.min_free_mb = 1e6;  // more than any disk here has free: as a full disk
   FlightLogger logger(cfg, reference);

@@ -20,6 +20,8 @@ static_assert(!std::is_move_constructible_v<SpscQueue<int, 4>>);
 static_assert(noexcept(std::declval<SpscQueue<int, 4>&>().try_push(1)));
 static_assert(noexcept(std::declval<SpscQueue<int, 4>&>().front()));
 static_assert(noexcept(std::declval<SpscQueue<int, 4>&>().pop()));
+static_assert(noexcept(std::declval<SpscQueue<int, 4>&>().try_claim()));
+static_assert(noexcept(std::declval<SpscQueue<int, 4>&>().commit()));
 static_assert(SpscQueue<int, 8>::capacity() == 8);
 
 }  // namespace
@@ -56,6 +58,38 @@ TEST(SpscQueue, FullQueueRefusesAndCountsTheDrop) {
     ASSERT_TRUE(q.try_pop(v));
     EXPECT_EQ(v, expect);
   }
+}
+
+TEST(SpscQueue, ClaimFillsASlotInPlaceAndOnlyACommitPublishesIt) {
+  SpscQueue<std::array<int, 4>, 4> q;
+  std::array<int, 4>* slot = q.try_claim();
+  ASSERT_NE(slot, nullptr);
+  (*slot)[0] = 7;
+  EXPECT_TRUE(q.empty());  // claimed, not committed: the consumer sees nothing
+  EXPECT_EQ(q.try_claim(), slot);  // an abandoned claim is claimed again
+  (*slot)[0] = 8;
+  q.commit();
+  ASSERT_NE(q.front(), nullptr);
+  EXPECT_EQ(q.front(), slot);  // read where it was written: no copy
+  EXPECT_EQ((*q.front())[0], 8);
+  q.pop();
+  // Full: no slot, and the refusal is counted as try_push counts it.
+  for (int i = 0; i < 4; ++i) {
+    std::array<int, 4>* s = q.try_claim();
+    ASSERT_NE(s, nullptr);
+    (*s)[0] = 10 + i;
+    q.commit();
+  }
+  EXPECT_EQ(q.try_claim(), nullptr);
+  EXPECT_EQ(q.dropped(), 1u);
+  EXPECT_FALSE(q.try_push({}));
+  EXPECT_EQ(q.dropped(), 2u);
+  for (int i = 0; i < 4; ++i) {
+    std::array<int, 4> v{};
+    ASSERT_TRUE(q.try_pop(v));
+    EXPECT_EQ(v[0], 10 + i);
+  }
+  EXPECT_EQ(q.pushed(), 5u);
 }
 
 TEST(SpscQueue, WrapsAroundManyTimes) {

@@ -24,8 +24,7 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 
-#include <fastdds/dds/core/condition/GuardCondition.hpp>
-#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include "lfc/dds/sample_waiter.hpp"
 
 #include <cstdint>
 #include <string>
@@ -71,9 +70,7 @@ class MocapReader {
  private:
   Reader<geometry_msgs::msg::PoseStampedPubSubType> reader_;
   mocap::MocapProcessor processor_;
-  fdds::WaitSet waitset_;
-  fdds::GuardCondition wake_;
-  fdds::ConditionSeq active_;
+  SampleWaiter waiter_;
   geometry_msgs::msg::PoseStamped sample_;
   fdds::SampleInfo info_;
 };

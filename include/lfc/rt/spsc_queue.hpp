@@ -57,6 +57,19 @@ class SpscQueue {
   bool try_push(const T& value) noexcept(std::is_nothrow_copy_assignable_v<T>) { return push_impl(value); }
   bool try_push(T&& value) noexcept { return push_impl(std::move(value)); }
 
+  /// Producer, in place (a large T filled where it will be read, no copy): the next free slot,
+  /// or nullptr when the queue is full (a drop counted). Fill it, then commit(); a slot claimed
+  /// and not committed is simply claimed again by the next try_claim(). Its old contents are
+  /// whatever was consumed from it last. RT-safe, wait-free.
+  [[nodiscard]] T* try_claim() noexcept {
+    const std::uint64_t head = head_.load(std::memory_order_relaxed);
+    if (!has_room(head)) return nullptr;
+    return &slots_[head & kMask];
+  }
+  /// Producer: hands the slot of the last try_claim() that returned non-null to the consumer.
+  /// RT-safe, wait-free.
+  void commit() noexcept { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
   /// Consumer. The oldest element, or nullptr when empty. Valid until pop(). RT-safe, wait-free.
   [[nodiscard]] T* front() noexcept {
     const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
@@ -100,9 +113,8 @@ class SpscQueue {
  private:
   static constexpr std::uint64_t kMask = Capacity - 1;
 
-  template <typename U>
-  bool push_impl(U&& value) noexcept(std::is_nothrow_assignable_v<T&, U&&>) {
-    const std::uint64_t head = head_.load(std::memory_order_relaxed);
+  // Producer: whether slot `head` is free; counts a drop when it is not.
+  bool has_room(std::uint64_t head) noexcept {
     if (head - tail_cache_ == Capacity) {
       // Looks full with the cached consumer index: refresh it (one cross-core read, only here).
       tail_cache_ = tail_.load(std::memory_order_acquire);
@@ -111,6 +123,13 @@ class SpscQueue {
         return false;
       }
     }
+    return true;
+  }
+
+  template <typename U>
+  bool push_impl(U&& value) noexcept(std::is_nothrow_assignable_v<T&, U&&>) {
+    const std::uint64_t head = head_.load(std::memory_order_relaxed);
+    if (!has_room(head)) return false;
     slots_[head & kMask] = std::forward<U>(value);
     head_.store(head + 1, std::memory_order_release);
     return true;

@@ -88,8 +88,20 @@ struct FlightLogger::Stream {
 
 struct FlightLogger::LaneState {
   rt::SpscQueue<LogSample, 256> queue;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload{static_cast<std::uint32_t>(LogSample::kMaxBytes)};
-  LogSample scratch;
+  // A view: on_sample points it at the claimed slot's bytes, so the sample is serialised where
+  // the logger thread reads it (no copy). It never owns memory.
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  // The one thread that may produce into this lane (SPSC): the first to hand a sample over
+  // after construction or start(). Another thread's samples are refused and counted.
+  std::atomic<std::thread::id> producer{};
+  std::atomic<std::uint64_t> wrong_thread{0};
+  LaneState() = default;
+  LaneState(const LaneState&) = delete;
+  LaneState& operator=(const LaneState&) = delete;
+  ~LaneState() {
+    payload.data = nullptr;  // the slot's, not the payload's to free
+    payload.max_size = 0;
+  }
 };
 
 FlightLogger::FlightLogger(const DaemonConfig& config, rt::LatestValue<ReferenceState>& reference)
@@ -132,20 +144,33 @@ void FlightLogger::on_sample(int id, const void* sample) noexcept {
     return;
   }
   LaneState& lane = *lanes_[static_cast<std::size_t>(s.lane)];
+  const std::thread::id me = std::this_thread::get_id();
+  std::thread::id owner = lane.producer.load(std::memory_order_acquire);
+  if (owner != me && !(owner == std::thread::id{} && lane.producer.compare_exchange_strong(owner, me))) {
+    // A second producer would break the lane's single-producer queue: refused, never queued.
+    lane.wrong_thread.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  LogSample* slot = lane.queue.try_claim();
+  if (slot == nullptr) return;  // full: counted by the queue
+  lane.payload.data = slot->bytes.data();
+  lane.payload.max_size = static_cast<std::uint32_t>(LogSample::kMaxBytes);
   lane.payload.length = 0;
   lane.payload.pos = 0;
   if (!s.serializer->serialize(const_cast<void*>(sample), &lane.payload)) {
     s.oversize.fetch_add(1, std::memory_order_relaxed);
-    return;
+    return;  // the slot stays unclaimed
   }
-  lane.scratch.stamp_ns = realtime_now_ns();
-  lane.scratch.stream = static_cast<std::uint16_t>(id);
-  lane.scratch.size = lane.payload.length;
-  std::memcpy(lane.scratch.bytes.data(), lane.payload.data, lane.payload.length);
-  (void)lane.queue.try_push(lane.scratch);  // full: counted by the queue
+  slot->stamp_ns = realtime_now_ns();
+  slot->stream = static_cast<std::uint16_t>(id);
+  slot->size = lane.payload.length;
+  lane.queue.commit();
 }
 
 void FlightLogger::start() {
+  // Whatever handed samples over during start-up (a constructor publishing) owns no lane: each
+  // lane goes to the first thread that produces into it from here on.
+  for (auto& l : lanes_) l->producer.store(std::thread::id{}, std::memory_order_release);
   if (!cfg_.logging.enabled) return;
   // Said once at start, not only at the first arming: an unwritable folder is a warning, the
   // daemon runs (and each arming tries again). The folder itself is made at the first arming.
@@ -362,7 +387,10 @@ json::Json FlightLogger::summary() const {
   }
   json::Json lanes = json::Json::object();
   const char* names[kLanes] = {"mocap", "telemetry", "command"};
-  for (std::size_t i = 0; i < kLanes; ++i) lanes[names[i]] = {{"dropped_queue_full", lanes_[i]->queue.dropped()}};
+  for (std::size_t i = 0; i < kLanes; ++i) {
+    lanes[names[i]] = {{"dropped_queue_full", lanes_[i]->queue.dropped()},
+                       {"refused_wrong_thread", lanes_[i]->wrong_thread.load()}};
+  }
   return {{"enabled", cfg_.logging.enabled}, {"folder", cfg_.logging.folder}, {"files", files_},
           {"failures", failures_}, {"lanes", lanes}, {"topics", topics}};
 }

@@ -10,9 +10,9 @@
 // (the mocap poses, the commands, obstacles).
 //
 // Threading and real time: on_sample() runs on the thread that published or took the sample,
-// the mocap input's RT thread included. It serialises the sample (CDR, into a buffer made at
-// start-up), stamps it and copies it into a bounded lock-free SPSC queue (rt::SpscQueue), one
-// queue ("lane") per producing thread: no allocation, lock, system call beyond clock_gettime,
+// the mocap input's RT thread included. It claims a slot of a bounded lock-free SPSC queue
+// (rt::SpscQueue::try_claim, one queue, a "lane", per producing thread), serialises the sample
+// (CDR) straight into it, stamps it and commits it, no copy: no allocation, lock, system call beyond clock_gettime,
 // exception or I/O. A full queue drops the sample and counts it; a sample larger than a slot is
 // counted too. The logger's own thread (not RT, started by start()) drains the lanes every
 // 20 ms, keeps the last pre_arm_s in memory while disarmed, and writes the file while armed.
