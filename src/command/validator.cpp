@@ -46,11 +46,13 @@ CommandLimits command_limits_from_section(const lfc::config::Section& s) {
 }
 
 CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
-  bool in_table = true;
-  for (const auto& k : CommandLimits::number_keys()) in_table = in_table && k.range.contains(limits.*k.field);
-  if (!in_table || !(limits.min_altitude_m <= limits.max_altitude_m) ||
-      !below_on_every_axis(limits.arena_min_W_m, limits.arena_max_W_m)) {
-    throw std::invalid_argument("CommandValidator: inconsistent limits (altitude, speed, duration or arena box)");
+  lfc::config::check_numbers(limits, CommandLimits::number_keys());  // KeyError (invalid_argument) naming the key
+  if (!(limits.min_altitude_m <= limits.max_altitude_m)) {
+    throw std::invalid_argument("CommandValidator: min_altitude_m " + lfc::config::format_number(limits.min_altitude_m) +
+                                " is above max_altitude_m " + lfc::config::format_number(limits.max_altitude_m));
+  }
+  if (!below_on_every_axis(limits.arena_min_W_m, limits.arena_max_W_m)) {
+    throw std::invalid_argument("CommandValidator: arena_min_W_m is not below arena_max_W_m on every axis");
   }
 }
 

@@ -76,6 +76,33 @@ TEST(CommandValidator, NanInFieldsAKindDoesNotUseIsIgnored) {
   EXPECT_TRUE(v.validate(c, why));
 }
 
+// Limits built in code (not from a file) are checked by the validator itself: each refusal names
+// the field, as the file's check does.
+TEST(CommandValidator, RefusesLimitsOutOfTheirRangesOrInconsistentNamingTheField) {
+  const auto message = [](const CommandLimits& l) {
+    try {
+      const CommandValidator v(l);
+      return std::string("accepted");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+  };
+  CommandLimits l;
+  EXPECT_EQ(message(l), "accepted");
+  l.max_speed_mps = -1.0;
+  EXPECT_EQ(message(l).rfind("max_speed_mps: -1 is out of range", 0), 0u) << message(l);
+  l = CommandLimits{};
+  l.max_duration_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(message(l).rfind("max_duration_s: nan is out of range", 0), 0u) << message(l);
+  l = CommandLimits{};
+  l.min_altitude_m = 2.5;
+  l.max_altitude_m = 1.0;
+  EXPECT_EQ(message(l), "CommandValidator: min_altitude_m 2.5 is above max_altitude_m 1");
+  l = CommandLimits{};
+  l.arena_min_W_m = {-5.0, 6.0, 0.0};
+  EXPECT_EQ(message(l), "CommandValidator: arena_min_W_m is not below arena_max_W_m on every axis");
+}
+
 TEST(CommandLimitsFromYaml, ChecksConsistency) {
   const auto ok = lfc::config::Section::load_string("max_altitude_m: 2.5\narena_min_W_m: [-2, -2, 0]\n", "c.yaml");
   const CommandLimits l = command_limits_from_section(ok);
