@@ -69,7 +69,7 @@ bool CommandValidator::validate(const CommandRequest& c, FixedText<129>& reason)
         return false;
       }
       static constexpr const char* kAxis[] = {"target_m.x", "target_m.y", "target_m.z"};
-      for (int i = 0; i < 3; ++i) {
+      for (std::size_t i = 0; i < 3; ++i) {
         if (!in_range(c.target_W_m[i], limits_.arena_min_W_m[i], limits_.arena_max_W_m[i], kAxis[i], reason)) {
           return false;
         }
