@@ -43,7 +43,7 @@ command::CommandRequest parse_command_request(Args& a, const std::string& kind_t
   r.altitude_m = a.number("--altitude", 1.0, -1e6, 1e6);
   r.trajectory.assign(a.text("--trajectory", ""));
   if (auto t = a.option("--target", 3)) {
-    for (int i = 0; i < 3; ++i) r.target_W_m[i] = Args::parse_number("--target", (*t)[static_cast<std::size_t>(i)], -1e6, 1e6);
+    for (std::size_t i = 0; i < 3; ++i) r.target_W_m[i] = Args::parse_number("--target", (*t)[i], -1e6, 1e6);
   }
   r.speed_mps = a.number("--speed", 0.5, -1e6, 1e6);
   r.duration_s = a.number("--duration", 0, -1e6, 1e6);
