@@ -61,7 +61,8 @@ const char* const kUsage =
     "                 [--domain D] [--can-period-us U]\n"
     "                 [--daemon PATH [--daemon-config FILE] [--can-backend auto|socketcan|memory]]\n"
     "  --duration-s N     total run, split into rounds of slices (DDS hop, [lfcd,] lfc\n"
-    "                     loops, cyclictest); default 30, at least 3\n"
+    "                     loops, cyclictest); at least 3; default: 6000 samples of each\n"
+    "                     100 Hz stage (180 s, 240 s with --daemon)\n"
     "  --slice-ms M       slice length, 200..10000, default 1000\n"
     "  --load             stress-ng loads every CPU and the disk during the run\n"
     "  --json FILE        write the results as JSON\n"
@@ -77,7 +78,7 @@ const char* const kUsage =
     "                     the interface is SocketCAN and the kernel has none)\n";
 
 struct Options {
-  double duration_s = 30.0;
+  std::optional<double> duration_s;  // default: kSamplesWanted samples of each 100 Hz stage
   std::int64_t slice_ms = 1000;
   bool load = false;
   std::string json_file;
@@ -220,7 +221,10 @@ int run(const Options& opt) {
   res.load = opt.load;
   res.slice_ms = opt.slice_ms;
   res.slices_per_round = opt.daemon.empty() ? 3 : 4;
-  res.rounds = std::max(1, static_cast<int>(std::lround(opt.duration_s * 1000.0 /
+  // Each stage runs one slice of every round: a 100 Hz stage gets duration / slices x 100 samples.
+  const double duration_s =
+      opt.duration_s.value_or(static_cast<double>(kSamplesWanted) / 100.0 * static_cast<double>(res.slices_per_round));
+  res.rounds = std::max(1, static_cast<int>(std::lround(duration_s * 1000.0 /
                                                         static_cast<double>(res.slices_per_round * opt.slice_ms))));
   res.duration_s = static_cast<double>(res.rounds * res.slices_per_round * opt.slice_ms) / 1000.0;
   res.can_backend = "none";

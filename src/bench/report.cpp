@@ -33,7 +33,8 @@ Json json_percentiles(const Percentiles& p) {
           {"overflows", p.overflows},
           {"p50_us", json::number(p.p50_us)},
           {"p99_us", json::number(p.p99_us)},
-          {"p999_us", json::number(p.p999_us)},
+          // null unless 10 samples lie beyond it (10000 samples or more)
+          {"p999_us", p.resolves(0.999) ? json::number(p.p999_us) : Json(nullptr)},
           {"max_us", json::number(p.max_us)},
           {"mean_us", json::number(p.mean_us)}};
 }
@@ -42,9 +43,12 @@ std::optional<double> ratio(double num_v, double den_v) {
   return num_v / den_v;
 }
 std::string row(const std::string& name, const Percentiles& p) {
+  char p999[32] = "-";  // under 10 samples beyond it: not a figure
+  if (p.resolves(0.999)) std::snprintf(p999, sizeof p999, "%.0f", p.p999_us);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%-44s %8llu %9.0f %9.0f %9.0f %9.0f\n", name.c_str(),
-                static_cast<unsigned long long>(p.count), p.p50_us, p.p99_us, p.p999_us, p.max_us);
+  std::snprintf(buf, sizeof buf, "%-44s %8llu %9.0f %9.0f %9s %9.0f%s\n", name.c_str(),
+                static_cast<unsigned long long>(p.count), p.p50_us, p.p99_us, p999, p.max_us,
+                p.count < kSamplesWanted ? "  (few)" : "");
   return buf;
 }
 
@@ -100,6 +104,9 @@ std::string format_table(const Results& r) {
     o << row("wakeup " + tag + (l.got_fifo ? "" : " (NO FIFO)"), l.wakeup);
     o << row("cyclictest " + tag, l.cyclictest);
   }
+  o << "\ncount: the samples behind each row. p99.9 is printed only where 10 samples lie beyond it\n"
+       "(10000 or more); \"(few)\": fewer than " << kSamplesWanted << ", so p99 is one of the last "
+    << kSamplesWanted / 100 << " or fewer samples: run longer (--duration-s).\n";
   o << "\ngoals (information, the benchmark never fails on them):\n";
   for (const Goal& g : r.goals) {
     char buf[200];

@@ -22,7 +22,16 @@ struct Percentiles {
   double p999_us = 0.0;
   double max_us = 0.0;
   double mean_us = 0.0;
+
+  /// Whether the quantile q (0.999 for p99.9) rests on at least `beyond` samples above it: with
+  /// fewer it is one or two worst samples under another name. RT-safe.
+  [[nodiscard]] bool resolves(double q, double beyond = 10.0) const noexcept {
+    return static_cast<double>(count) * (1.0 - q) >= beyond - 1e-9;
+  }
 };
+
+/// Samples every figure should rest on (issue: p99 is then the 60th worst, not the 5th).
+inline constexpr std::uint64_t kSamplesWanted = 6000;
 
 class UsHistogram {
  public:

@@ -35,7 +35,7 @@ check() {  # check JQ_EXPR DESCRIPTION: the expression must evaluate to true
     fail=1
   fi
 }
-P='(.count|type=="number") and (.overflows|type=="number") and (.p50_us|type=="number") and (.p99_us|type=="number") and (.p999_us|type=="number") and (.max_us|type=="number") and (.mean_us|type=="number")'
+P='(.count|type=="number") and (.overflows|type=="number") and (.p50_us|type=="number") and (.p99_us|type=="number") and (if .count >= 10000 then (.p999_us|type=="number") else .p999_us == null end) and (.max_us|type=="number") and (.mean_us|type=="number")'
 check '.tool == "lfc-bench"' "tool name"
 if [ -n "$daemon" ]; then
   check ".stages.e2e | $P" "e2e percentiles"

@@ -47,6 +47,37 @@ TEST(Report, E2eRatioAndFailingGoal) {
   EXPECT_FALSE(*r.goals[2].pass);  // CPU 7 % > 5 %
 }
 
+TEST(Report, P999OnlyWithTenSamplesBeyondItAndFewSamplesAreMarked) {
+  Results r = sample_results();
+  r.dds_hop.count = 5000;  // 5 samples beyond p99.9: not a figure; and fewer than 6000
+  r.dds_hop.p999_us = 777.0;
+  LoopResult& l = r.loops[0];
+  l.wakeup.count = 10000;  // exactly 10 beyond it
+  l.wakeup.p999_us = 555.0;
+  l.cyclictest.count = kSamplesWanted;  // enough for p99, not for p99.9
+  l.cyclictest.p999_us = 333.0;
+  evaluate_goals(r);
+  const std::string table = format_table(r);
+  const auto line_of = [&](const std::string& start) {
+    const std::size_t at = table.find(start);
+    return at == std::string::npos ? std::string() : table.substr(at, table.find('\n', at) - at);
+  };
+  const std::string hop = line_of("dds_hop");
+  EXPECT_EQ(hop.find("777"), std::string::npos) << hop;
+  EXPECT_NE(hop.find(" - "), std::string::npos) << hop;
+  EXPECT_NE(hop.find("(few)"), std::string::npos) << hop;
+  const std::string wake = line_of("wakeup pos");
+  EXPECT_NE(wake.find("555"), std::string::npos) << wake;
+  EXPECT_EQ(wake.find("(few)"), std::string::npos) << wake;
+  const std::string cyc = line_of("cyclictest pos");
+  EXPECT_EQ(cyc.find("(few)"), std::string::npos) << cyc;
+  EXPECT_EQ(cyc.find("333"), std::string::npos) << cyc;
+  const std::string js = format_json(r);
+  EXPECT_EQ(js.find("777"), std::string::npos) << "p99.9 of 5000 samples is null in the JSON";
+  EXPECT_EQ(js.find("333"), std::string::npos) << "p99.9 of 6000 samples too";
+  EXPECT_NE(js.find("555"), std::string::npos);
+}
+
 TEST(Report, JsonHasNullForUnmeasuredAndEscapesText) {
   Results r = sample_results();
   r.daemon_note = "no \"vcan\"";

@@ -138,7 +138,7 @@ TEST(Stages, JsonCarriesEveryE2eStageWhenStageBRan) {
   const nlohmann::ordered_json doc = nlohmann::ordered_json::parse(js);
   for (const char* name : kStageNames) {
     EXPECT_EQ(doc["stages"]["e2e_stages"][name].dump(),
-              R"({"count":0,"overflows":0,"p50_us":0,"p99_us":0,"p999_us":0,"max_us":0,"mean_us":0})")
+              R"({"count":0,"overflows":0,"p50_us":0,"p99_us":0,"p999_us":null,"max_us":0,"mean_us":0})")
         << name;
   }
   EXPECT_NE(js.find("\"can_backend\": \"memory\""), std::string::npos);
