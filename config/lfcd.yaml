@@ -201,6 +201,22 @@ dds:
   # security:
   #   enclave: /etc/lfc/enclaves/lfc   # the vehicle's enclave folder (relative: beside this file)
 
+# A fleet (docs/guidance.md "A fleet", docs/dds.md "A fleet on DDS"): several vehicles, each its
+# own lfcd on its own companion computer, in consensus formation around one virtual leader.
+fleet:
+  name: ""                    # this vehicle's name; "" = a single vehicle (topics rt/lfc/...). With a
+                              # name every dds topic lives under rt/<name>/lfc (ROS 2 namespace), the
+                              # roster (names, offsets, graph, vehicles) is the mission's fleet:
+                              # section, and the others' rt/<member>/lfc/odom is read
+  command_topic: rt/fleet/command  # the fleet's shared lfc_msgs/FleetCommand topic (to all or some)
+  stale_ms: 300               # a member's odometry older than this (its stamp: clocks synchronized,
+  min_rate_hz: 5              # chrony/PTP) or slower than this: stale, kept as an obstacle at its last
+  rate_window_s: 1.0          # position and velocity, its radius growing by stale_growth_mps per
+  stale_growth_mps: 0.5       # second of age up to stale_max_growth_m; never a consensus neighbour
+  stale_max_growth_m: 1.0
+  max_future_ms: 50           # an odometry stamp later than its receipt by more: rejected (counted)
+  max_start_delay_s: 60       # a fleet start_trajectory's start_time at most this far ahead
+
 # JSON statistics written at exit ("" = none): deadline misses, mocap-to-CAN latency, mission
 # tracking figures, allocation-guard violations.
 stats_file: ""

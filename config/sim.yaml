@@ -5,6 +5,7 @@
 # (config/vehicles), the gains of the flight controller's onboard attitude loop (its
 # `attitude:` gains), the obstacles and the start point (x, y; the vehicle starts on the ground).
 scenario: experiment_arc
+fleet_vehicle: ""          # a fleet scenario's vehicle NAME: start at its start_m (its slot at t = 0)
 ground_z_m: 0.0            # m, height of the floor in the mocap frame
 physics_rate_hz: 400       # Hz, plant (RK4) and the flight controller's onboard attitude loop
 io_rate_hz: 100            # Hz, bus and mocap ticks; the physics runs 400/100 = 4 substeps per tick

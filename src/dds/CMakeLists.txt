@@ -16,6 +16,7 @@ set(LFC_MSG_IDL
   lfc_msgs/msg/ObstacleArray.idl
   lfc_msgs/msg/Command.idl
   lfc_msgs/msg/CommandAck.idl
+  lfc_msgs/msg/FleetCommand.idl
   lfc_msgs/msg/Reference.idl
   lfc_msgs/msg/PositionSetpoint.idl
   lfc_msgs/msg/FlightMode.idl

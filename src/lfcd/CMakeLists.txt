@@ -15,8 +15,9 @@ lfc_target_warnings(lfc_lfcd_core)
 # thread computes, as step(inputs, now) -> outputs, with no thread, buffer, clock or DDS. Their
 # unit tests (tests/lfcd/test_*_stage.cpp) drive them directly. They take StageConfig
 # (lfc/lfcd/stage_config.hpp): no DDS, no thread set-up.
-if(TARGET lfc::can AND TARGET lfc::scenario AND TARGET lfc::command)
+if(TARGET lfc::can AND TARGET lfc::scenario AND TARGET lfc::command AND TARGET lfc::mocap)
   add_library(lfc_lfcd_stages
+    fleet.cpp
     threads/reference_generator/reference_stage.cpp
     threads/position_loop/position_stage.cpp
     threads/can_interface/output_stage.cpp
@@ -25,7 +26,7 @@ if(TARGET lfc::can AND TARGET lfc::scenario AND TARGET lfc::command)
   add_library(lfc::lfcd_stages ALIAS lfc_lfcd_stages)
   target_include_directories(lfc_lfcd_stages PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(lfc_lfcd_stages PUBLIC lfc::lfcd_core lfc::flight lfc::control lfc::guidance lfc::model
-                                               lfc::scenario lfc::can lfc::command)
+                                               lfc::scenario lfc::can lfc::command lfc::mocap)
   lfc_target_warnings(lfc_lfcd_stages)
 endif()
 

@@ -71,6 +71,10 @@ void print_resolved(const std::string& path, const DaemonConfig& c) {
   std::printf("  gains: %s\n", c.gains_file.c_str());
   std::printf("  dds.qos_file: %s (domain %d, mocap on %s)\n", c.dds.qos_file.c_str(), c.dds.domain_id,
               c.dds.topics.mocap_pose.c_str());
+  if (c.fleet.enabled()) {
+    std::printf("  fleet: vehicle %s of %zu (topics rt/%s/lfc/..., commands also on %s)\n", c.fleet.name.c_str(),
+                c.fleet.members.size() + 1, c.fleet.name.c_str(), c.fleet.command_topic.c_str());
+  }
   std::printf("  dds.security.enclave: %s\n", c.dds.enclave.empty() ? "none (DDS unauthenticated)" : c.dds.enclave.c_str());
   std::printf("  output %s on %s\n", to_string(c.output_mode),
               c.can.backend == CanBackend::kMemory ? "the in-memory CAN bus"
@@ -169,6 +173,7 @@ int run(int argc, char** argv) {
   rt::LatestValue<ObstacleSet> obstacles;
   rt::LatestValue<OutputOverride> output_override;
   rt::LatestValue<MissionMetrics> metrics;
+  rt::LatestValue<FleetView> fleet_view;  // the other vehicles' odometry (fleet.name set)
   CommandQueue commands;
   AnswerQueue answers;
   TransitionQueue transitions;
@@ -211,10 +216,12 @@ int run(int argc, char** argv) {
   dds::MocapReader mocap_reader(participant, cfg.dds.topics.mocap_pose, cfg.dds.mocap);
 
   // The four stages and their threads.
-  ReferenceGenerator generator(cfg, {mocap, bus, supervisor, obstacles, commands, answers, transitions, reference, metrics});
+  ReferenceGenerator generator(cfg, {mocap, bus, supervisor, obstacles, commands, answers, transitions, reference, metrics,
+                                      cfg.fleet.enabled() ? &fleet_view : nullptr});
   PositionLoop position(cfg, reference, command);
   CanInterface can_if(cfg, node, command, output_override, bus, stage_queue.get());
-  CommandIo command_io(participant, cfg, commands, answers, obstacles, output_override, wake_can);
+  CommandIo command_io(participant, cfg, commands, answers, obstacles, output_override, wake_can,
+                       cfg.fleet.enabled() ? &fleet_view : nullptr);
   rt::RtThread can_thread(cfg.can_thread, [&can_if](rt::CycleContext& c) { can_if.cycle(c); },
                           cfg.output_mode == OutputMode::kAttitude ? &wake_can : nullptr);
   rt::RtThread position_thread(cfg.position_thread, [&position](rt::CycleContext& c) { position.cycle(c); },
@@ -273,6 +280,7 @@ int run(int argc, char** argv) {
   telemetry.stop();
   command_io.stop();
   command_io.log_obstacle_summary();
+  command_io.log_fleet_summary();
   flight_logger.stop();  // after every producer: the last mode and acks are in the file
   MissionMetrics mm;
   (void)metrics.read(mm);
@@ -319,6 +327,28 @@ int run(int argc, char** argv) {
                                       k.rejected_stale.load(), k.rejected_out_of_order.load(), k.rejected_future.load()},
                                      b.appearances(),
                                      b.drops()});
+    }
+    if (const NeighbourTable* nt = command_io.neighbours()) {
+      json::Json members = json::Json::array();
+      for (std::size_t i = 0; i < nt->size(); ++i) {
+        const NeighbourCounters& k = nt->counters(i);
+        members.push_back({{"name", cfg.fleet.members[i].name},
+                           {"neighbour", cfg.fleet.members[i].neighbour},
+                           {"received", k.received},
+                           {"accepted", k.accepted},
+                           {"rejected_nonfinite", k.nonfinite},
+                           {"rejected_future", k.future},
+                           {"rejected_out_of_order", k.out_of_order}});
+      }
+      const dds::CommandSubscriber& ci = command_io.command_input();
+      rs.fleet = {{"name", cfg.fleet.name},
+                  {"members", std::move(members)},
+                  {"fleet_commands", {{"received", ci.fleet_received()},
+                                      {"for_others", ci.fleet_not_addressed()},
+                                      {"malformed", ci.fleet_malformed()}}},
+                  {"min_neighbour_distance_m", mm.flown ? mm.min_neighbour_distance_m : -1.0},
+                  {"stale_neighbour_steps", mm.stale_neighbour_steps},
+                  {"unheard_neighbour_steps", mm.unheard_neighbour_steps}};
     }
     (void)write_run_stats(cfg.stats_file, rs);
   }

@@ -196,6 +196,26 @@ SimConfig SimConfig::from_section(const Section& root) {
   const std::string scenario_path =
       config::resolve_named_file(root.text("scenario"), "sim-scenarios", root.file(), "scenario");
   c.scenario = scenario::Scenario::load(scenario_path);
+  // One vehicle of a fleet scenario (a fleet SIL runs one lfc-sim per vehicle): it starts at
+  // that vehicle's start_m (default its slot at t = 0, L(0) + d_i) and, unless the vehicle entry
+  // names its own, flies the scenario's vehicle.
+  c.fleet_vehicle = root.text("fleet_vehicle", "");
+  if (!c.fleet_vehicle.empty()) {
+    const scenario::FleetVehicle* v = nullptr;
+    std::string names;
+    if (c.scenario.fleet) {
+      for (const scenario::FleetVehicle& f : c.scenario.fleet->vehicles) {
+        if (f.name == c.fleet_vehicle) v = &f;
+        names += (names.empty() ? "" : ", ") + f.name;
+      }
+    }
+    if (v == nullptr) {
+      throw root.error("fleet_vehicle", "'" + c.fleet_vehicle + "' is not a vehicle of scenario " + c.scenario.name +
+                                            (names.empty() ? std::string(" (it has no fleet: section)") : " (" + names + ")"));
+    }
+    c.scenario.initial_pos_W_m = v->start_W_m;
+    c.scenario.vehicle = v->vehicle;
+  }
   config::read_numbers(root, c, number_keys());
   if (c.io_rate_hz > c.physics_rate_hz) throw root.error("io_rate_hz", "must not exceed physics_rate_hz");
   c.obstacles_clock = root.choice("obstacles_clock", "start", {"start", "command"}) == "command" ? ObstacleClock::kCommand

@@ -280,6 +280,7 @@ int run(int argc, char** argv) {
   const auto obstacle_period_ns = static_cast<std::int64_t>(1e9 / cfg.obstacles_rate_hz);
   const auto traj_period_ns = static_cast<std::int64_t>(1e9 / cfg.trajectory_rate_hz);
   const std::int64_t t0_ns = lfc::mono_now_ns();
+  const std::int64_t t0_realtime_ns = lfc::realtime_now_ns();
   std::int64_t next_tick = t0_ns, next_mocap = t0_ns, next_obstacles = t0_ns, next_traj = t0_ns;
   double takeoff_s = -1.0;
   double min_clearance_m = std::numeric_limits<double>::infinity();
@@ -491,7 +492,7 @@ int run(int argc, char** argv) {
   traj.flush();
   const double body_radius = cfg.scenario.vehicle.body_radius_m;
   const bool landed = vehicle.ever_airborne() && vehicle.on_ground();
-  const lfc::json::Json summary = {
+  lfc::json::Json summary = {
       {"min_clearance_m", lfc::json::number(std::isfinite(min_clearance_m) ? min_clearance_m : -1.0)},
       {"body_radius_m", lfc::json::number(body_radius)},
       {"collision", min_clearance_m < body_radius},
@@ -511,6 +512,11 @@ int run(int argc, char** argv) {
       {"can_rx_raw_commands", bus.stats().rx_raw_commands},
       {"can_rx_malformed", bus.rx_stats().malformed()},
       {"can_tx_failures", bus.stats().tx_failures}};
+  // sim_trajectory.csv's t_s = 0 on this host's clocks: several simulators' tracks (a fleet SIL)
+  // are put on one time line with it.
+  summary["t0_mono_ns"] = t0_ns;
+  summary["t0_realtime_ns"] = t0_realtime_ns;
+  summary["fleet_vehicle"] = cfg.fleet_vehicle;
   std::ofstream js(out_dir + "/sim_summary.json");
   js << lfc::json::dump(summary, 2);
   if (const auto* udp = dynamic_cast<const lfc::can::UdpMulticastBus*>(transport.get())) {

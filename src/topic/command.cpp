@@ -60,13 +60,30 @@ command::CommandRequest parse_command_request(Args& a, const std::string& kind_t
   return r;
 }
 
+/// A command topic's acks: `P/command` is answered on `P/command_ack` (a fleet vehicle's
+/// rt/NAME/lfc/command too); any other name on the configured ack topic.
+std::string ack_topic_of(const Context& c, const std::string& topic) {
+  const std::string suffix = "/command";
+  if (topic.size() > suffix.size() && topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return topic + "_ack";
+  }
+  return c.cfg.topics.command_ack;
+}
+
+/// Transient local: an ack the daemon wrote before its writer matched this reader still arrives.
+fdds::DataReaderQos transient_ack_qos(Context& c) {
+  fdds::DataReaderQos q = c.participant->reader_qos(QosClass::Command);
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return q;
+}
+
 /// The command writer and the ack reader of one participant: `pub --command` sends one request
 /// through it, `command` a whole session's.
 class CommandChannel {
  public:
   CommandChannel(Context& c, const std::string& topic)
       : topic_(topic),
-        ack_topic_(c.cfg.topics.command_ack),
+        ack_topic_(ack_topic_of(c, topic)),
         domain_(c.cfg.domain_id),
         ack_qos_(make_ack_qos(c)),
         acks_(*c.participant, ack_topic_, QosClass::Command, &ack_qos_),
@@ -147,6 +164,95 @@ class CommandChannel {
   Writer<lfc_msgs::msg::CommandPubSubType> writer_;
   bool acks_matched_ = false;
 };
+
+/// `pub TOPIC --fleet-command KIND`: one FleetCommand to the vehicles named (--vehicles a,b; none:
+/// every vehicle), start_time now + --start-in S; re-sent every 300 ms (same ids: each vehicle
+/// de-duplicates) until every named vehicle has acked on rt/NAME/lfc/command_ack. kOk when all
+/// named vehicles accepted (with no names: once sent to --wait-subscribers readers).
+int pub_fleet_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text) {
+  const command::CommandRequest r = parse_command_request(a, kind_text);
+  std::vector<std::string> names;
+  {
+    std::stringstream list(a.text("--vehicles", ""));
+    std::string n;
+    while (std::getline(list, n, ',')) {
+      if (!n.empty()) names.push_back(n);
+    }
+  }
+  if (names.size() > 16) throw UsageError("--vehicles: at most 16 names");
+  const double start_in = a.number("--start-in", r.kind == command::CommandKind::StartTrajectory ? 3.0 : 0.0, 0, 3600);
+  const auto subs = static_cast<int>(a.number("--wait-subscribers", names.empty() ? 1.0 : static_cast<double>(names.size()), 1, 100));
+  const double ack_timeout = a.number("--ack-timeout", 5.0, 0, 3600);
+  const double match_timeout = a.number("--timeout", 10.0, 0.1, 3600);
+  a.rest();
+  c.start();
+  Writer<lfc_msgs::msg::FleetCommandPubSubType> writer(*c.participant, topic, QosClass::Command);
+  const fdds::DataReaderQos ack_qos = transient_ack_qos(c);
+  std::vector<std::unique_ptr<Reader<lfc_msgs::msg::CommandAckPubSubType>>> acks;
+  for (const std::string& n : names) {
+    acks.push_back(std::make_unique<Reader<lfc_msgs::msg::CommandAckPubSubType>>(*c.participant,
+                                                                                 "rt/" + n + "/lfc/command_ack",
+                                                                                 QosClass::Command, &ack_qos));
+  }
+  if (!wait_matched(writer.status(), subs, match_timeout)) {
+    check_qos(writer.status(), topic);
+    throw ToolError("fewer than " + std::to_string(subs) + " subscribers on " + topic + " within " +
+                    Args::fmt(match_timeout) + " s: are the vehicles' daemons running?");
+  }
+  for (auto& ar : acks) (void)wait_matched(ar->status(), 1, match_timeout);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  lfc_msgs::msg::FleetCommand m;
+  to_msg(r, m.command());
+  const std::int64_t start_ns =
+      r.kind == command::CommandKind::StartTrajectory ? lfc::realtime_now_ns() + static_cast<std::int64_t>(start_in * 1e9) : 0;
+  m.start_time(to_time_msg(start_ns));
+  for (const std::string& n : names) m.vehicles().push_back(n);
+  if (!writer.write(m)) throw ToolError("writing the fleet command on " + topic + " failed");
+  std::printf("sent fleet %s (kind %u) request_id %u on %s to %s, start_time %.3f\n",
+              std::string(to_string(r.kind)).c_str(), static_cast<unsigned>(r.raw_kind), r.request_id, topic.c_str(),
+              names.empty() ? "every vehicle" : a.text("--vehicles", "").c_str(), static_cast<double>(start_ns) * 1e-9);
+  std::fflush(stdout);
+  if (names.empty() || ack_timeout <= 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the reliable writer deliver
+    return kOk;
+  }
+  std::vector<int> answered(names.size(), 0);  // 0 none, 1 accepted, 2 rejected
+  std::size_t open = names.size();
+  const std::int64_t until = lfc::mono_now_ns() + static_cast<std::int64_t>(ack_timeout * 1e9);
+  std::int64_t resend_at = lfc::mono_now_ns() + 300'000'000;
+  lfc_msgs::msg::CommandAck ack;
+  fdds::SampleInfo info;
+  while (!g_stop && open > 0 && lfc::mono_now_ns() < until) {
+    for (std::size_t i = 0; i < acks.size(); ++i) {
+      while (acks[i]->take(ack, info)) {
+        if (ack.request_id() != r.request_id || ack.client_id() != r.client_id || answered[i] != 0) continue;
+        answered[i] = ack.accepted() ? 1 : 2;
+        --open;
+        std::string reason = ack.reason().to_string();
+        if (reason.rfind("rejected: ", 0) == 0) reason.erase(0, 10);
+        std::printf("ack %s request_id %u: %s%s%s\n", names[i].c_str(), ack.request_id(),
+                    ack.accepted() ? "accepted" : "rejected", ack.accepted() ? "" : ": ", reason.c_str());
+        std::fflush(stdout);
+      }
+    }
+    if (lfc::mono_now_ns() >= resend_at) {
+      m.command().stamp(to_time_msg(lfc::realtime_now_ns()));
+      writer.write(m);
+      resend_at += 300'000'000;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = kOk;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (answered[i] == 0) {
+      std::printf("ack %s request_id %u: timeout: no CommandAck within %s s\n", names[i].c_str(), r.request_id,
+                  Args::fmt(ack_timeout).c_str());
+    }
+    if (answered[i] != 1) status = kFailed;
+  }
+  std::fflush(stdout);
+  return status;
+}
 
 int pub_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text) {
   const command::CommandRequest r = parse_command_request(a, kind_text);

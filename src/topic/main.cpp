@@ -28,6 +28,12 @@ const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos
                                            one lfc_msgs/msg/Command; waits for its CommandAck
             KIND: arm disarm takeoff land start_trajectory stop_trajectory kill
             (default ids: request ids one up per command, client id random per process)
+  pub TOPIC --fleet-command KIND [--vehicles A,B,...] [--start-in S] [--wait-subscribers N] (and the
+            options of --command)          one lfc_msgs/msg/FleetCommand on the fleet's topic
+                                           (rt/fleet/command): every vehicle named (none: all);
+                                           start_time = now + S (start_trajectory); waits for
+                                           N subscribers (default: the vehicles named, else 1)
+                                           and for each named vehicle's ack on rt/NAME/lfc/command_ack
   command TOPIC [--ack-timeout S] [--timeout S]
                                            a session: one command per stdin line (KIND and the
                                            options of pub --command), one ack line printed each
@@ -72,7 +78,7 @@ int run(int argc, char** argv) {
   sub("list", {"--duration"});
   sub("echo", {"--count", "--type", "--timeout"}).add_flag("--json");
   sub("hz", {"--duration", "--window", "--type", "--timeout"});
-  CLI::App& pub = sub("pub", {"--command", "--yaw-deg", "--rate", "--count", "--frame-id", "--timeout", "--type",
+  CLI::App& pub = sub("pub", {"--command", "--fleet-command", "--vehicles", "--start-in", "--yaw-deg", "--rate", "--count", "--frame-id", "--timeout", "--type",
                               "--seed", "--wait-subscribers", "--qos-class"});
   pub.add_option("--pose")->type_size(3);
   pub.add_flag("--example");

@@ -64,8 +64,9 @@ int cmd_pub(Context& c, Args& a) {
   if (topic.rfind("rt/", 0) != 0) std::fprintf(stderr, "lfc-topic: note: %s has no rt/ prefix; ROS 2 nodes will not see it\n", topic.c_str());
   if (auto pose = a.option("--pose", 3)) return pub_pose(c, a, topic, *pose);
   if (auto cmd = a.option("--command", 1)) return pub_command(c, a, topic, (*cmd)[0]);
+  if (auto cmd = a.option("--fleet-command", 1)) return pub_fleet_command(c, a, topic, (*cmd)[0]);
   if (a.flag("--example")) return pub_example(c, a, topic);
-  throw UsageError("pub needs --pose X Y Z, --command KIND or --type T --example");
+  throw UsageError("pub needs --pose X Y Z, --command KIND, --fleet-command KIND or --type T --example");
 }
 
 }  // namespace lfc::topic

@@ -17,6 +17,7 @@
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
+#include "lfc_msgs/msg/FleetCommandPubSubTypes.h"
 #include "discovery.hpp"
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -195,6 +196,7 @@ int cmd_echo(Context& c, Args& a);                 // echo.cpp
 int cmd_hz(Context& c, Args& a);                   // hz.cpp
 int cmd_pub(Context& c, Args& a);                  // pub.cpp
 int pub_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text);  // command.cpp
+int pub_fleet_command(Context& c, Args& a, const std::string& topic, const std::string& kind_text);  // command.cpp
 int cmd_command(Context& c, Args& a);              // command.cpp
 int cmd_record(Context& c, Args& a);               // record.cpp
 int cmd_export(Args& a);                           // export.cpp

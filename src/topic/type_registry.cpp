@@ -19,6 +19,7 @@
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
 #include "lfc_msgs/msg/EscStatusPubSubTypes.h"
+#include "lfc_msgs/msg/FleetCommandPubSubTypes.h"
 #include "lfc_msgs/msg/FlightModePubSubTypes.h"
 #include "lfc_msgs/msg/HealthPubSubTypes.h"
 #include "lfc_msgs/msg/MocapStatusPubSubTypes.h"
@@ -80,6 +81,9 @@ LFC_FIELDS(lm::Command) {
   v.field("stamp", m.stamp()); v.field("request_id", m.request_id()); v.field("client_id", m.client_id());
   v.field("kind", m.kind()); v.field("altitude_m", m.altitude_m()); v.field("trajectory", m.trajectory()); v.field("target_m", m.target_m());
   v.field("speed_mps", m.speed_mps()); v.field("duration_s", m.duration_s());
+}
+LFC_FIELDS(lm::FleetCommand) {
+  v.field("command", m.command()); v.field("start_time", m.start_time()); v.field("vehicles", m.vehicles());
 }
 LFC_FIELDS(lm::CommandAck) {
   v.field("stamp", m.stamp()); v.field("request_id", m.request_id()); v.field("client_id", m.client_id());
@@ -411,6 +415,7 @@ const std::vector<TypeInfo>& all_types() {
       make_info<lm::CommandPubSubType>("lfc_msgs/msg/Command"),
       make_info<lm::CommandAckPubSubType>("lfc_msgs/msg/CommandAck"),
       make_info<lm::EscStatusPubSubType>("lfc_msgs/msg/EscStatus"),
+      make_info<lm::FleetCommandPubSubType>("lfc_msgs/msg/FleetCommand"),
       make_info<lm::FlightModePubSubType>("lfc_msgs/msg/FlightMode"),
       make_info<lm::HealthPubSubType>("lfc_msgs/msg/Health"),
       make_info<lm::MocapStatusPubSubType>("lfc_msgs/msg/MocapStatus"),

@@ -21,6 +21,8 @@ if(TARGET lfc::lfcd)
   lfc_test(test_lfcd_position_stage SOURCES test_position_stage.cpp LIBS lfc::lfcd)
   lfc_test(test_lfcd_output_stage SOURCES test_output_stage.cpp LIBS lfc::lfcd)
   lfc_test(test_lfcd_bus_health_stage SOURCES test_bus_health_stage.cpp LIBS lfc::lfcd)
+  # A fleet vehicle: its configuration, the neighbour table, the stale rule, the common start.
+  lfc_test(test_lfcd_fleet SOURCES test_fleet.cpp LIBS lfc::lfcd)
 endif()
 
 # systemd units and networkd files: `systemd-analyze verify` on the service (ExecStart pointed
@@ -81,6 +83,17 @@ if(TARGET lfcd AND "sim" IN_LIST LFC_COMPONENTS AND TARGET lfc-topic AND TARGET 
               ${CMAKE_CURRENT_BINARY_DIR}/sil-fault-${row} ${row})
     set_tests_properties(lfcd.sil.fault.${row} PROPERTIES LABELS sil TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
+  # A fleet on separate hosts (scripts/fleet): three network namespaces joined by a bridge, each
+  # with its own lfcd and lfc-sim on its own DroneCAN UDP bus (mcast:61..63), flown by fleet
+  # commands from a fourth (the ground station) over DDS across the bridge: the triangle past
+  # the obstacle. Asserts (the script's exit status) the refusals (a fleet command naming an
+  # unknown vehicle, a vehicle's own start_trajectory), every command accepted by every vehicle,
+  # no collision (vehicle-obstacle and vehicle-vehicle, from the simulators' truth) and every
+  # vehicle landed and DISARMED. Needs root (ip netns). About 80 s.
+  add_test(NAME lfcd.sil.fleet
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/fleet --vehicles 3 --bin $<TARGET_FILE_DIR:lfcd>
+            --out ${CMAKE_CURRENT_BINARY_DIR}/sil-fleet)
+  set_tests_properties(lfcd.sil.fleet PROPERTIES LABELS sil TIMEOUT 300 RUN_SERIAL TRUE)
   # The matrix's table names exactly these flights (and check_flight.sh describes each kind).
   add_test(NAME lfcd.fault_matrix_doc
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_matrix_doc.sh ${PROJECT_SOURCE_DIR}/docs/fault-matrix.md ${matrix_tests})

@@ -40,6 +40,12 @@ struct CommandRequest {
   double speed_mps = 0.0;            ///< StartTrajectory
   double duration_s = 0.0;           ///< StartTrajectory; 0 = until stopped
   std::int64_t receive_stamp_ns = 0;
+  /// StartTrajectory of a fleet command (lfc_msgs/FleetCommand): the virtual leader's t = 0 as
+  /// the sender's CLOCK_REALTIME (0: an ordinary command, t = 0 when accepted), and the same
+  /// instant on this host's CLOCK_MONOTONIC (set by lfcd's command thread).
+  std::int64_t start_realtime_ns = 0;
+  std::int64_t start_mono_ns = 0;
+  bool fleet = false;  ///< came on the fleet's command topic
 };
 
 /// The answer to one request (lfc_msgs/CommandAck).

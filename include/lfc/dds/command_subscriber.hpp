@@ -24,22 +24,42 @@
 
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
+#include "lfc_msgs/msg/FleetCommandPubSubTypes.h"
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace lfc::dds {
 
+/// A fleet vehicle's part in the fleet's shared command topic (lfc_msgs/FleetCommand).
+struct FleetCommandAddress {
+  std::string topic;                ///< e.g. rt/fleet/command
+  std::string self;                 ///< this vehicle's name
+  std::vector<std::string> roster;  ///< every vehicle of the fleet, this one included
+};
+
 class CommandSubscriber {
  public:
-  CommandSubscriber(Participant& p, const TopicNames& topics, const command::CommandLimits& limits);
+  /// `fleet`: also read the fleet's FleetCommands addressed to this vehicle (null: none). A fleet
+  /// command that names a vehicle outside the roster is refused (acked, counted) by every vehicle;
+  /// one that names others only is left (counted in fleet_not_addressed()).
+  CommandSubscriber(Participant& p, const TopicNames& topics, const command::CommandLimits& limits,
+                    const FleetCommandAddress* fleet = nullptr);
   /// Takes queued commands until a valid one is found (true, in `out`) or none is left (false).
   bool poll(command::CommandRequest& out);
   /// Answers a command returned by poll().
   bool ack(const command::CommandRequest& c, bool accepted, std::string_view reason);
   /// Data-available condition of the command reader, for the caller's WaitSet.
   [[nodiscard]] fdds::StatusCondition& condition() noexcept;
+  /// Data-available condition of the fleet command reader (null without a fleet).
+  [[nodiscard]] fdds::StatusCondition* fleet_condition() noexcept;
+  [[nodiscard]] std::uint64_t fleet_received() const noexcept { return fleet_received_; }
+  [[nodiscard]] std::uint64_t fleet_not_addressed() const noexcept { return fleet_not_addressed_; }
+  [[nodiscard]] std::uint64_t fleet_malformed() const noexcept { return fleet_malformed_; }
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   /// The last command poll() rejected itself (validation or replay guard) with its reason, for
@@ -66,6 +86,12 @@ class CommandSubscriber {
   command::CommandAck last_rejection_;
   std::uint64_t duplicates_ = 0;
   std::uint64_t replays_refused_ = 0;
+  std::unique_ptr<FleetCommandAddress> fleet_;
+  std::unique_ptr<Reader<lfc_msgs::msg::FleetCommandPubSubType>> fleet_reader_;
+  lfc_msgs::msg::FleetCommand fleet_sample_;
+  std::uint64_t fleet_received_ = 0;
+  std::uint64_t fleet_not_addressed_ = 0;
+  std::uint64_t fleet_malformed_ = 0;
 
   struct Seen {
     fdds::InstanceHandle_t sender;
@@ -75,6 +101,10 @@ class CommandSubscriber {
     command::CommandAck ack;
   };
   void reject(const command::CommandRequest& c, const FixedText<129>& reason);
+  /// Dedup, replay guard and validation of one taken command (true: `c` is for the daemon).
+  bool admit(command::CommandRequest& c);
+  /// Unpacks one FleetCommand sample: true when it is for this vehicle and well formed (in `c`).
+  bool admit_fleet(command::CommandRequest& c);
   Seen* find_seen(const fdds::InstanceHandle_t& sender, std::uint32_t request_id);
   std::array<Seen, 64> seen_{};
   std::size_t seen_next_ = 0;

@@ -11,6 +11,8 @@
 //   flight, can, telemetry, logging: lfc/lfcd/config.hpp
 //   reference: {takeoff_speed_mps, yaw_rad, hover_filter_s}
 //   dds: lfc/dds/config.hpp
+//   fleet: {name, command_topic, stale_ms, min_rate_hz, ...}: lfc/lfcd/fleet.hpp; with a name the
+//          roster is the mission's fleet: section and every dds topic lives under rt/<name>/lfc
 //   stats_file: path of the JSON statistics written at exit ("" = none)
 //
 // A bad file throws lfc::config::ConfigError "file:line: key.path: reason"; lfcd prints it and

@@ -1,12 +1,13 @@
 #pragma once
 // lfc::lfcd::StageConfig: the part of config/lfcd.yaml that the four RT threads' pure stages
 // (src/lfcd/threads/<thread>/*_stage.*) compute with: output mode, vehicle, gains, mission,
-// flight policy, descent, the CAN bus's health limits and the reference. No DDS, no thread
+// flight policy, descent, the CAN bus's health limits, the reference and the fleet. No DDS, no thread
 // set-up: DaemonConfig (daemon_config.hpp) adds those, so the stages' library needs neither.
 // The sections' own structs (ReferenceConfig, CanConfig, ...) and parsers are in config.hpp.
 
 #include "lfc/guidance/trajectory.hpp"
 #include "lfc/lfcd/config.hpp"
+#include "lfc/lfcd/fleet.hpp"
 #include "lfc/model/vehicle.hpp"
 #include "lfc/scenario/scenario.hpp"
 
@@ -22,6 +23,7 @@ struct StageConfig {
   flight::LevelDescent::Config descent;
   CanConfig can;
   ReferenceConfig reference;
+  FleetConfig fleet;  ///< fleet: (lfc/lfcd/fleet.hpp); name "" = a single vehicle
 };
 
 }  // namespace lfc::lfcd

@@ -89,6 +89,7 @@ enum class ObstacleClock : std::uint8_t {
 struct SimConfig {
   std::string file;
   scenario::Scenario scenario;     ///< vehicle, gains (onboard attitude loop), obstacles, start
+  std::string fleet_vehicle;       ///< fleet_vehicle: NAME of a fleet scenario ("" = the single vehicle)
   double ground_z_m = 0.0;
   double physics_rate_hz = 400.0;  ///< plant and onboard attitude loop
   double io_rate_hz = 100.0;       ///< bus and mocap ticks (physics runs substeps in between)

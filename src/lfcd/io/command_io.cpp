@@ -11,19 +11,53 @@
 
 namespace lfc::lfcd {
 
+namespace {
+// The fleet's command topic as this vehicle reads it (null without a fleet).
+std::unique_ptr<dds::FleetCommandAddress> fleet_address(const FleetConfig& f) {
+  if (!f.enabled()) return nullptr;
+  auto a = std::make_unique<dds::FleetCommandAddress>();
+  a->topic = f.command_topic;
+  a->self = f.name;
+  a->roster.push_back(f.name);
+  for (const FleetMemberConfig& m : f.members) a->roster.push_back(m.name);
+  return a;
+}
+}  // namespace
+
 CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, CommandQueue& commands,
                      AnswerQueue& answers, rt::LatestValue<ObstacleSet>& obstacles,
-                     rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake)
-    : commands_in_(participant, config.dds.topics, command::CommandLimits{}),
+                     rt::LatestValue<OutputOverride>& override_out, rt::Event& can_wake,
+                     rt::LatestValue<FleetView>* fleet_out)
+    : fleet_cfg_(config.fleet),
+      stamp_window_ms_(config.dds.command_limits.replay.stamp_window_ms),
+      commands_in_(participant, config.dds.topics, command::CommandLimits{}, fleet_address(config.fleet).get()),
       obstacles_in_(participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
       mission_name_(config.mission_name),
       commands_(commands),
       answers_(answers),
       obstacles_(obstacles),
       override_(override_out),
-      can_wake_(can_wake) {
+      can_wake_(can_wake),
+      fleet_out_(fleet_out) {
   override_.write(ov_);
   waitset_.attach_condition(commands_in_.condition());
+  if (fleet_cfg_.enabled()) {
+    waitset_.attach_condition(*commands_in_.fleet_condition());
+    neighbours_ = std::make_unique<NeighbourTable>(fleet_cfg_);
+    std::string names;
+    for (const FleetMemberConfig& m : fleet_cfg_.members) {
+      const std::string topic = fleet_topic_prefix(m.name) + "/odom";
+      odom_in_.push_back(
+          std::make_unique<dds::Reader<nav_msgs::msg::OdometryPubSubType>>(participant, topic, dds::QosClass::Stream));
+      odom_in_.back()->get()->get_statuscondition().set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+      waitset_.attach_condition(odom_in_.back()->get()->get_statuscondition());
+      names += (names.empty() ? "" : ", ") + m.name + (m.neighbour ? " (neighbour)" : "") + " on " + topic;
+    }
+    spdlog::info("fleet: vehicle {} (offset {:.2f} {:.2f} {:.2f} m, graph {}), commands also on {}; members: {}",
+                 fleet_cfg_.name, fleet_cfg_.offset_m[0], fleet_cfg_.offset_m[1], fleet_cfg_.offset_m[2],
+                 scenario::to_string(fleet_cfg_.graph), fleet_cfg_.command_topic, names.empty() ? "none" : names);
+    if (fleet_out_ != nullptr) fleet_out_->write(neighbours_->view());
+  }
   obstacles_in_.attach(waitset_);
   waitset_.attach_condition(wake_);
   body_rejects_logged_.assign(obstacles_in_.body_count(), 0);
@@ -45,6 +79,86 @@ CommandIo::CommandIo(dds::Participant& participant, const DaemonConfig& config, 
 CommandIo::~CommandIo() {
   stop();
   obstacles_in_.detach(waitset_);
+  for (auto& r : odom_in_) waitset_.detach_condition(r->get()->get_statuscondition());
+  if (auto* c = commands_in_.fleet_condition()) waitset_.detach_condition(*c);
+}
+
+void CommandIo::poll_fleet() {
+  if (!neighbours_) return;
+  const std::int64_t now = mono_now_ns();
+  bool changed = false;
+  eprosima::fastdds::dds::SampleInfo info;
+  for (std::size_t i = 0; i < odom_in_.size(); ++i) {
+    while (odom_in_[i]->take(odom_sample_, info)) {
+      const dds::StateOut st = dds::state_from_msg(odom_sample_);
+      const NeighbourVerdict v = neighbours_->offer(i, st.stamp_ns, st.pos_W_m, st.vel_W_mps, now);
+      changed = changed || v == NeighbourVerdict::accepted;
+    }
+    const NeighbourCounters& k = neighbours_->counters(i);
+    const std::uint64_t rejected = k.received - k.accepted;
+    if (rejected > odom_rejects_logged_[i] && now - odom_reject_log_ns_[i] >= 1'000'000'000LL) {
+      spdlog::warn("fleet: {}: {} odometry sample(s) rejected ({} in total: nonfinite {}, future {}, out_of_order {})",
+                   fleet_cfg_.members[i].name, rejected - odom_rejects_logged_[i], rejected, k.nonfinite, k.future,
+                   k.out_of_order);
+      odom_rejects_logged_[i] = rejected;
+      odom_reject_log_ns_[i] = now;
+    }
+  }
+  if (changed && fleet_out_ != nullptr) fleet_out_->write(neighbours_->view());
+  // The same rule the reference generator applies, at this thread's clock, for the log.
+  const FleetJudgement j = judge_fleet(fleet_cfg_, neighbours_->view(), now, fleet_scratch_);
+  const std::uint32_t heard = ~neighbours_->never_heard() & ((1U << neighbours_->size()) - 1U);
+  for (std::size_t i = 0; i < neighbours_->size(); ++i) {
+    const std::uint32_t bit = 1U << i;
+    const NeighbourSample& ns = neighbours_->view().items[i];
+    if ((heard & bit) != 0 && (heard_logged_ & bit) == 0) {
+      spdlog::info("fleet: {} heard at ({:.2f}, {:.2f}, {:.2f}) m", fleet_cfg_.members[i].name, ns.pos_W_m[0],
+                   ns.pos_W_m[1], ns.pos_W_m[2]);
+    }
+    if ((j.stale_mask & bit) != 0 && (stale_logged_ & bit) == 0) {
+      spdlog::warn("fleet: {} stale (odometry {:.0f} ms old, {:.1f} Hz; fleet.stale_ms {}, min_rate_hz {}): kept as an "
+                   "obstacle at ({:.2f}, {:.2f}, {:.2f}) m, its radius growing",
+                   fleet_cfg_.members[i].name, static_cast<double>(now - ns.stamp_ns) * 1e-6, ns.rate_hz,
+                   fleet_cfg_.stale_ms, fleet_cfg_.min_rate_hz, ns.pos_W_m[0], ns.pos_W_m[1], ns.pos_W_m[2]);
+    } else if ((j.stale_mask & bit) == 0 && (stale_logged_ & bit) != 0) {
+      spdlog::info("fleet: {} fresh again", fleet_cfg_.members[i].name);
+    }
+  }
+  heard_logged_ = heard;
+  stale_logged_ = j.stale_mask;
+}
+
+std::string CommandIo::fleet_refusal(command::CommandRequest& req) const {
+  if (!fleet_cfg_.enabled()) return {};
+  if (req.kind == command::CommandKind::Arm && neighbours_->never_heard() != 0) {
+    std::string missing;
+    for (std::size_t i = 0; i < neighbours_->size(); ++i) {
+      if ((neighbours_->never_heard() & (1U << i)) != 0) missing += (missing.empty() ? "" : ", ") + fleet_cfg_.members[i].name;
+    }
+    return "rejected: fleet member(s) never heard (no odometry): " + missing;
+  }
+  if (req.kind != command::CommandKind::StartTrajectory) return {};
+  if (!req.fleet) {
+    return "rejected: a fleet vehicle starts its mission only with the others: a start_trajectory on " +
+           fleet_cfg_.command_topic + " with start_time";
+  }
+  std::string why;
+  if (!check_fleet_start(req.start_realtime_ns, realtime_now_ns(), stamp_window_ms_, fleet_cfg_.max_start_delay_s, why)) {
+    return "rejected: " + why;
+  }
+  req.start_mono_ns = dds::realtime_to_mono_ns(req.start_realtime_ns);
+  return {};
+}
+
+void CommandIo::log_fleet_summary() const {
+  if (!neighbours_) return;
+  spdlog::info("fleet: {} fleet command(s) read, {} for others, {} malformed", commands_in_.fleet_received(),
+               commands_in_.fleet_not_addressed(), commands_in_.fleet_malformed());
+  for (std::size_t i = 0; i < neighbours_->size(); ++i) {
+    const NeighbourCounters& k = neighbours_->counters(i);
+    spdlog::info("fleet: {}: {} odometry samples received, {} accepted (nonfinite {}, future {}, out_of_order {})",
+                 fleet_cfg_.members[i].name, k.received, k.accepted, k.nonfinite, k.future, k.out_of_order);
+  }
 }
 
 void CommandIo::start() { thread_ = std::thread([this] { loop(); }); }
@@ -128,7 +242,12 @@ void CommandIo::loop() {
     };
     while (commands_in_.poll(req)) {
       log_rejections();
-      spdlog::info("command {} (id {})", command::to_string(req.kind), req.request_id);
+      spdlog::info("command {} (id {}){}", command::to_string(req.kind), req.request_id, req.fleet ? " (fleet)" : "");
+      if (const std::string why = fleet_refusal(req); !why.empty()) {
+        commands_in_.ack(req, false, why);
+        spdlog::warn("command {} (id {}) {}", command::to_string(req.kind), req.request_id, why);
+        continue;
+      }
       if (req.kind == command::CommandKind::Kill) {
         ov_.kill = true;
         override_.write(ov_);
@@ -166,6 +285,7 @@ void CommandIo::loop() {
       answers_.pop();
     }
     poll_obstacles();
+    poll_fleet();
     // At most 100 ms, and no later than the next live body's expiry (its drop is on time).
     std::int64_t wait_ns = 100'000'000;
     const std::int64_t expiry = obstacles_in_.next_expiry_ns();

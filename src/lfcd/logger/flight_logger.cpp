@@ -7,6 +7,7 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lfc_msgs/msg/CommandAckPubSubTypes.h"
+#include "lfc_msgs/msg/FleetCommandPubSubTypes.h"
 #include "lfc_msgs/msg/CommandPubSubTypes.h"
 #include "lfc_msgs/msg/FlightModePubSubTypes.h"
 #include "lfc_msgs/msg/HealthPubSubTypes.h"
@@ -57,6 +58,7 @@ const std::vector<LoggedType>& logged_types() {
       logged_type<lfc_msgs::msg::HealthPubSubType>("lfc_msgs/msg/Health"),
       logged_type<lfc_msgs::msg::CommandPubSubType>("lfc_msgs/msg/Command"),
       logged_type<lfc_msgs::msg::CommandAckPubSubType>("lfc_msgs/msg/CommandAck"),
+      logged_type<lfc_msgs::msg::FleetCommandPubSubType>("lfc_msgs/msg/FleetCommand"),
       logged_type<lfc_msgs::msg::ObstacleArrayPubSubType>("lfc_msgs/msg/ObstacleArray"),
   };
   return types;

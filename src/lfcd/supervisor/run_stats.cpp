@@ -100,6 +100,7 @@ Json to_json(const RunStats& r) {
                       {"bodies", std::move(bodies)}};
   doc["published"] = r.published;
   doc["onboard_log"] = r.onboard_log;
+  if (!r.fleet.is_null()) doc["fleet"] = r.fleet;
   return doc;
 }
 

@@ -110,6 +110,9 @@ struct RunStats {
   /// account (FlightLogger::summary()).
   std::map<std::string, std::uint64_t> published;
   json::Json onboard_log;
+  /// A fleet vehicle's: name, per member the odometry counters, fleet commands, the mission's
+  /// neighbour figures (null without a fleet: the key is left out).
+  json::Json fleet;
 };
 
 /// The document described above (deadline_misses is the threads' sum).

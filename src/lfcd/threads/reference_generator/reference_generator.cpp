@@ -18,6 +18,11 @@ void ReferenceGenerator::cycle(rt::CycleContext& ctx) noexcept {
     if (v > 0) obstacles_version_ = v;
   }
   if (obstacles_version_ > 0) in.obstacles = &obstacles_;
+  if (buf_.fleet != nullptr && buf_.fleet->version() != fleet_version_) {  // 1.2 KiB: copied when new
+    const std::uint64_t v = buf_.fleet->read(fleet_);
+    if (v > 0) fleet_version_ = v;
+  }
+  if (fleet_version_ > 0) in.fleet = &fleet_;
   std::size_t n = 0;
   while (n < commands_.size()) {
     const command::CommandRequest* req = buf_.commands.front();

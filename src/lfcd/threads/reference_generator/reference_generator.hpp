@@ -3,7 +3,7 @@
 //
 // Woken by each new MocapState (event mode; the timeout runs it anyway when mocap stops, so the
 // failsafes see the silence). A thin shell over ReferenceStage (reference_stage.hpp, where the
-// work is): each cycle it reads the mocap, bus, supervisor and obstacle buffers and the queued
+// work is): each cycle it reads the mocap, bus, supervisor, obstacle and fleet buffers and the queued
 // operator commands, steps the stage at the cycle's wake-up time, and hands on what it produced:
 // the answers and the transition on their queues, the mission metrics, and the ReferenceState,
 // stamped as generated just before its hand-over, which wakes the position loop.
@@ -39,6 +39,7 @@ class ReferenceGenerator {
     TransitionQueue& transitions;
     rt::LatestValue<ReferenceState>& out;
     rt::LatestValue<MissionMetrics>& metrics;
+    rt::LatestValue<FleetView>* fleet;  ///< the other vehicles' odometry; null: no fleet
   };
 
   ReferenceGenerator(const DaemonConfig& config, Buffers buffers);
@@ -53,6 +54,8 @@ class ReferenceGenerator {
   SupervisorState supervisor_{};
   ObstacleSet obstacles_{};
   std::uint64_t obstacles_version_ = 0;  ///< of the set in obstacles_ (0: none read yet)
+  FleetView fleet_{};
+  std::uint64_t fleet_version_ = 0;
   std::array<command::CommandRequest, kCommandQueueDepth> commands_{};
 };
 

@@ -73,6 +73,8 @@ void ReferenceStage::answer(std::span<const command::CommandRequest> commands, c
       const flight::CommandResult r = sm_.command(c, in);
       a.accepted = r.accepted;
       a.reason = flight::to_string(r.reason);
+      // The leader's t = 0 of a fleet start (else: now, when MISSION is entered).
+      if (r.accepted && c == flight::Command::kMission) pending_start_ns_ = req.start_mono_ns;
     }
   }
 }
@@ -89,6 +91,11 @@ ReferenceOutputs ReferenceStage::step(const ReferenceInputs& in, std::int64_t no
       last_cycle_ns_ > 0 ? std::clamp(static_cast<double>(now_ns - last_cycle_ns_) * 1e-9, 1e-4, 0.1) : 0.01;
   last_cycle_ns_ = now_ns;
   metrics_updated_ = false;
+  if (cfg_.fleet.enabled()) {
+    static const FleetView kNoFleet{};
+    fleet_judgement_ = judge_fleet(cfg_.fleet, in.fleet != nullptr ? *in.fleet : kNoFleet, now_ns, fleet_members_);
+    if (in.fleet == nullptr) fleet_judgement_.never_heard = cfg_.fleet.members.size();
+  }
   build_reference(o, m, in.obstacles, now_ns, dt_s);
   ref_.mocap_fresh = f.mocap_received && static_cast<double>(f.mocap_age_ns) <= cfg_.flight.mocap_stale_ms * 1e6;
   return ReferenceOutputs{ref_, std::span<const CommandAnswer>(answers_.data(), answer_count_),
@@ -136,7 +143,8 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
         break;
       case flight::Target::kMission: {
         if (entered || !was_mission) {
-          mission_start_ns_ = now_ns;
+          mission_start_ns_ = pending_start_ns_ != 0 ? pending_start_ns_ : now_ns;
+          pending_start_ns_ = 0;
           mission_complete_ = false;
           lfc_.reset(r);
           metrics_ = MissionMetrics{};
@@ -144,7 +152,8 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
           err_count_ = 0;
         }
         const double t_s = static_cast<double>(now_ns - mission_start_ns_) * 1e-9;
-        const guidance::TrajectorySample leader = cfg_.mission.sample(std::min(t_s, cfg_.mission_duration_s));
+        // Before a fleet's common start the leader waits at L(0).
+        const guidance::TrajectorySample leader = cfg_.mission.sample(std::clamp(t_s, 0.0, cfg_.mission_duration_s));
         std::size_t n = 0;
         if (obstacles != nullptr) {
           for (std::size_t i = 0; i < obstacles->count && i < kMaxObstacles; ++i) {
@@ -153,16 +162,25 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
           }
         }
         const guidance::VehicleSample vehicle{p, v};
-        lfc_.step(leader, vehicle, std::span<const guidance::ObstacleState>(obstacles_.data(), n), dt_s);
+        const std::span<const guidance::ObstacleState> obstacle_span(obstacles_.data(), n);
+        Eigen::Vector3d slot_offset = Eigen::Vector3d::Zero();
+        if (cfg_.fleet.enabled()) {
+          slot_offset = eig(cfg_.fleet.offset_m);
+          const guidance::Fleet fleet{slot_offset, std::span<const guidance::FleetMember>(fleet_members_.data(),
+                                                                                           fleet_judgement_.members)};
+          lfc_.step(leader, vehicle, obstacle_span, fleet, dt_s);
+        } else {
+          lfc_.step(leader, vehicle, obstacle_span, dt_s);
+        }
         r = lfc_.output().pos_W_m;
         rv = lfc_.output().vel_W_mps;
         ra = lfc_.output().acc_W_mps2;
-        ideal = leader.pos_W_m;
+        ideal = leader.pos_W_m + slot_offset;  // this vehicle's slot L + d_i
         ideal_v = leader.vel_W_mps;
         v_ob = lfc_.state().v_ob_W_mps;
         in_zone = static_cast<std::uint32_t>(lfc_.state().active_obstacles);
         overrun = static_cast<std::uint32_t>(lfc_.state().overrun_obstacles);
-        leader_pos_W_m_ = leader.pos_W_m;
+        leader_pos_W_m_ = ideal;
         const bool ended = t_s >= cfg_.mission_duration_s;
         metrics_updated_ = track_mission(p, n, ended);
         mission_complete_ = ended;
@@ -218,6 +236,14 @@ bool ReferenceStage::track_mission(const Eigen::Vector3d& p_W_m, std::size_t n_o
     leader_in_zone = leader_in_zone || obstacles_[i].zone_contains(leader_pos_W_m_);
   }
   metrics_.flown = true;
+  if (cfg_.fleet.enabled()) {
+    for (std::size_t j = 0; j < fleet_judgement_.members; ++j) {
+      metrics_.min_neighbour_distance_m =
+          std::min(metrics_.min_neighbour_distance_m, (fleet_members_[j].pos_W_m - p_W_m).norm());
+    }
+    if (fleet_judgement_.stale > 0) ++metrics_.stale_neighbour_steps;
+    if (fleet_judgement_.never_heard > 0) ++metrics_.unheard_neighbour_steps;
+  }
   if (lfc_.state().barrier_active > 0) ++metrics_.barrier_steps;
   if (lfc_.state().overrun_obstacles > 0) ++metrics_.overrun_steps;
   metrics_.max_deviation_m = std::max(metrics_.max_deviation_m, err);

@@ -8,7 +8,11 @@
 //   TAKEOFF  climb from where the vehicle stands at reference.takeoff_speed_mps to the point
 //   HOLD     the point
 //   MISSION  lfc::guidance::LfcGenerator on the mission's virtual leader and the obstacles
-//            (the paper's reference generator); complete after the mission's duration_s
+//            (the paper's reference generator); complete after the mission's duration_s. A
+//            fleet vehicle steps the fleet law (lfc/lfcd/fleet.hpp: the others from their
+//            odometry, fresh ones as consensus neighbours and moving obstacles, stale ones as
+//            grown obstacles), and a fleet start_trajectory's start_mono_ns is the leader's t = 0
+//            (before it the leader waits at L(0); after it the leader is L(now - start)).
 //   LAND     descend at flight.land_speed_mps below the point until the ground
 // and keeps the mission tracking metrics (the only place that sees leader and vehicle together).
 //
@@ -41,6 +45,10 @@ struct MissionMetrics {
   std::uint64_t barrier_steps = 0;  ///< steps in which the keep-out barrier corrected the rate
   std::uint64_t overrun_steps = 0;  ///< steps with an obstacle the reference could not escape
   std::uint64_t samples = 0;
+  // A fleet vehicle (fleet.name set): its slot L + d_i stands for the leader above.
+  double min_neighbour_distance_m = 1e9;  ///< centre to centre, to every known neighbour, from mocap
+  std::uint64_t stale_neighbour_steps = 0;  ///< steps with at least one stale neighbour
+  std::uint64_t unheard_neighbour_steps = 0;  ///< steps with a neighbour never heard (not avoided)
 };
 
 /// What one step looks at. A null pointer: that buffer has never been written.
@@ -50,6 +58,7 @@ struct ReferenceInputs {
   const SupervisorState* supervisor = nullptr;
   const ObstacleSet* obstacles = nullptr;
   std::span<const command::CommandRequest> commands{};  ///< at most kCommandQueueDepth are answered
+  const FleetView* fleet = nullptr;  ///< the other vehicles' odometry (fleet.name set)
 };
 
 /// What one step produced: the reference by value, the spans and the metrics pointer valid
@@ -94,6 +103,9 @@ class ReferenceStage {
   std::int64_t last_cycle_ns_ = 0;
   bool mission_complete_ = false;
   Eigen::Vector3d leader_pos_W_m_ = Eigen::Vector3d::Zero();
+  std::int64_t pending_start_ns_ = 0;  ///< an accepted fleet start_trajectory's leader t = 0
+  std::array<guidance::FleetMember, kMaxNeighbours> fleet_members_{};
+  FleetJudgement fleet_judgement_{};
 };
 
 }  // namespace lfc::lfcd
