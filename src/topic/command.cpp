@@ -3,6 +3,8 @@
 
 #include <sys/random.h>
 
+#include <algorithm>
+
 namespace lfc::topic {
 
 namespace {
@@ -199,7 +201,9 @@ int pub_fleet_command(Context& c, Args& a, const std::string& topic, const std::
     throw ToolError("fewer than " + std::to_string(subs) + " subscribers on " + topic + " within " +
                     Args::fmt(match_timeout) + " s: are the vehicles' daemons running?");
   }
-  for (auto& ar : acks) (void)wait_matched(ar->status(), 1, match_timeout);
+  // The named vehicles' ack writers: matched by now in a healthy fleet; a name nobody answers to
+  // (a typo) must not hold the command back for long.
+  for (auto& ar : acks) (void)wait_matched(ar->status(), 1, std::min(match_timeout, 2.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   lfc_msgs::msg::FleetCommand m;
   to_msg(r, m.command());

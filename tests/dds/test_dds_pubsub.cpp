@@ -424,5 +424,78 @@ TEST(Qos, IncompatibleReliabilityIsDetectedByName) {
   EXPECT_GT(best_effort.status().incompatible_count.load(), 0u);
 }
 
+/// A fleet vehicle "b" of the fleet a, b, c: its CommandSubscriber also reads the fleet topic.
+struct FleetCommandLink : ::testing::Test {
+  const int domain = test_domain();
+  const TopicNames topics = TopicNames::with_prefix("rt/lfc_test/b/lfc");
+  const FleetCommandAddress address{"rt/lfc_test/fleet/command", "b", {"a", "b", "c"}};
+  Participant daemon{domain, default_qos_file()};
+  CommandSubscriber sub{daemon, topics, command::CommandLimits{}, &address};
+  Participant client{domain, default_qos_file()};
+  Writer<lfc_msgs::msg::FleetCommandPubSubType> w{client, address.topic, QosClass::Command};
+  Reader<lfc_msgs::msg::CommandAckPubSubType> acks{client, topics.command_ack, QosClass::Command};
+
+  void SetUp() override {
+    ASSERT_TRUE(w.wait_for_readers(1, 5000));
+    ASSERT_TRUE(test::wait_until([&] { return acks.status().matched.load() == 1 && sub.matched_ack_readers() == 1; },
+                                 10000));
+  }
+  static lfc_msgs::msg::FleetCommand fleet_command(std::uint32_t id, std::uint8_t kind, std::vector<std::string> names,
+                                                   std::int64_t start_ns = 0) {
+    lfc_msgs::msg::FleetCommand f;
+    f.command().request_id(id);
+    f.command().client_id(0x2f);
+    f.command().stamp(to_time_msg(lfc::realtime_now_ns()));
+    f.command().kind(kind);
+    f.command().trajectory("fleet_triangle_sil");
+    f.start_time(to_time_msg(start_ns));
+    for (const std::string& n : names) f.vehicles().push_back(n);
+    return f;
+  }
+  bool poll_within(command::CommandRequest& req, int timeout_ms) {
+    for (int i = 0; i < timeout_ms / 5; ++i) {
+      if (sub.poll(req)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+};
+
+TEST_F(FleetCommandLink, OnlyCommandsAddressedToThisVehicleReachItWithTheirStartTime) {
+  const std::int64_t start = lfc::realtime_now_ns() + 3'000'000'000LL;
+  ASSERT_TRUE(w.write(fleet_command(1, 1, {"a", "c"})));            // arm a and c: not b
+  ASSERT_TRUE(w.write(fleet_command(2, 5, {"a", "b", "c"}, start)));  // start_trajectory for all three
+  command::CommandRequest req;
+  ASSERT_TRUE(poll_within(req, 5000));
+  EXPECT_EQ(req.request_id, 2u);
+  EXPECT_EQ(req.kind, command::CommandKind::StartTrajectory);
+  EXPECT_TRUE(req.fleet);
+  EXPECT_EQ(req.start_realtime_ns, start);
+  EXPECT_EQ(sub.fleet_received(), 2u);
+  EXPECT_EQ(sub.fleet_not_addressed(), 1u);
+  ASSERT_TRUE(w.write(fleet_command(3, 4, {})));  // land: no names, every vehicle
+  ASSERT_TRUE(poll_within(req, 5000));
+  EXPECT_EQ(req.request_id, 3u);
+  EXPECT_EQ(req.kind, command::CommandKind::Land);
+}
+
+TEST_F(FleetCommandLink, AnUnknownNameIsRefusedWithTheReasonEvenWhenThisVehicleIsNamed) {
+  ASSERT_TRUE(w.write(fleet_command(7, 1, {"b", "zz"})));
+  command::CommandRequest req;
+  EXPECT_FALSE(poll_within(req, 1000)) << "nothing reaches the daemon";
+  EXPECT_EQ(sub.fleet_malformed(), 1u);
+  lfc_msgs::msg::CommandAck a;
+  fdds::SampleInfo info;
+  bool got = false;
+  for (int i = 0; i < 1000 && !got; ++i) {
+    got = acks.take(a, info);
+    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(got);
+  EXPECT_EQ(a.request_id(), 7u);
+  EXPECT_FALSE(a.accepted());
+  EXPECT_STREQ(a.reason().c_str(), "rejected: fleet command names unknown vehicle 'zz' (fleet: a, b, c)");
+}
+
 }  // namespace
 }  // namespace lfc::dds

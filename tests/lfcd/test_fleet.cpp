@@ -226,12 +226,14 @@ class FleetStageTest : public ::testing::Test {
     pos = arr(Eigen::Vector3d(slot.x(), slot.y(), 0.0));
   }
 
-  ReferenceOutputs step(std::span<const command::CommandRequest> commands = {}) {
+  ReferenceOutputs step(std::span<const command::CommandRequest> commands = {}, bool fresh_mocap = true) {
     now += 10 * kMs;
-    mocap.seq++;
+    if (fresh_mocap) {
+      mocap.seq++;
+      mocap.receive_ns = now - 2 * kMs;
+    }
     mocap.pos_W_m = pos;
     mocap.vel_valid = true;
-    mocap.receive_ns = now - 2 * kMs;
     mocap.valid_at_ns = mocap.receive_ns;
     mocap.rate_hz = 100.0;
     ReferenceInputs in;
@@ -288,6 +290,24 @@ TEST_F(FleetStageTest, CommonStartTimeMakesTheLeaderTheSameFunctionOfTimeWhenEve
   ASSERT_GT(t_s, 2.0);  // 3 s after the command, 2.51 s after the start
   EXPECT_LT((eig(o.reference.ideal_pos_W_m) - (cfg.mission.sample(t_s).pos_W_m + d)).norm(), 1e-12)
       << "the leader is L(now - start), not L(now - the command's arrival)";
+}
+
+TEST_F(FleetStageTest, AFailsafeDuringTheMissionKeepsTheFleetsCommonTimeLine) {
+  climb_to_hold();
+  const std::int64_t start = now;
+  ASSERT_TRUE(send(command::CommandKind::StartTrajectory, 3, start).answers[0].accepted);
+  for (int i = 0; i < 200; ++i) (void)step();
+  // Mocap silent for 150 ms (stale: the failsafe), then back: MISSION is entered again.
+  ReferenceOutputs during = step();
+  for (int i = 0; i < 15; ++i) during = step({}, false);
+  ASSERT_NE(during.reference.action, flight::Action::kTrack) << "the failsafe held the reference";
+  ReferenceOutputs o = step();
+  for (int i = 0; i < 100; ++i) o = step();
+  ASSERT_EQ(o.reference.action, flight::Action::kTrack);
+  ASSERT_EQ(o.reference.target, flight::Target::kMission);
+  const double t_s = static_cast<double>(now - start) * 1e-9;
+  EXPECT_LT((eig(o.reference.ideal_pos_W_m) - (cfg.mission.sample(t_s).pos_W_m + eig(cfg.fleet.offset_m))).norm(), 1e-12)
+      << "the leader goes on from the common start, not from the re-entry";
 }
 
 TEST_F(FleetStageTest, StaleNeighbourOnTheSlotIsStillAvoidedWithItsGrownRadius) {

@@ -74,7 +74,10 @@ void ReferenceStage::answer(std::span<const command::CommandRequest> commands, c
       a.accepted = r.accepted;
       a.reason = flight::to_string(r.reason);
       // The leader's t = 0 of a fleet start (else: now, when MISSION is entered).
-      if (r.accepted && c == flight::Command::kMission) pending_start_ns_ = req.start_mono_ns;
+      if (r.accepted && c == flight::Command::kMission) {
+        pending_start_ns_ = req.start_mono_ns;
+        mission_pending_ = true;
+      }
     }
   }
 }
@@ -143,13 +146,19 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
         break;
       case flight::Target::kMission: {
         if (entered || !was_mission) {
-          mission_start_ns_ = pending_start_ns_ != 0 ? pending_start_ns_ : now_ns;
+          // A fleet vehicle's leader is the fleet's: a re-entry after a failsafe (mocap stale
+          // and back) goes on along the common time line; only a new start command restarts it.
+          // A single vehicle restarts its mission at every entry, as it always did.
+          if (!cfg_.fleet.enabled() || mission_pending_) {
+            mission_start_ns_ = pending_start_ns_ != 0 ? pending_start_ns_ : now_ns;
+            mission_complete_ = false;
+            metrics_ = MissionMetrics{};
+            err_sq_sum_ = 0.0;
+            err_count_ = 0;
+          }
           pending_start_ns_ = 0;
-          mission_complete_ = false;
+          mission_pending_ = false;
           lfc_.reset(r);
-          metrics_ = MissionMetrics{};
-          err_sq_sum_ = 0.0;
-          err_count_ = 0;
         }
         const double t_s = static_cast<double>(now_ns - mission_start_ns_) * 1e-9;
         // Before a fleet's common start the leader waits at L(0).

@@ -104,6 +104,7 @@ class ReferenceStage {
   bool mission_complete_ = false;
   Eigen::Vector3d leader_pos_W_m_ = Eigen::Vector3d::Zero();
   std::int64_t pending_start_ns_ = 0;  ///< an accepted fleet start_trajectory's leader t = 0
+  bool mission_pending_ = false;       ///< a start_trajectory was accepted: the next entry starts anew
   std::array<guidance::FleetMember, kMaxNeighbours> fleet_members_{};
   FleetJudgement fleet_judgement_{};
 };
