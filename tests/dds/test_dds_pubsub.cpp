@@ -448,6 +448,7 @@ struct FleetCommandLink : ::testing::Test {
     f.command().stamp(to_time_msg(lfc::realtime_now_ns()));
     f.command().kind(kind);
     f.command().trajectory("fleet_triangle_sil");
+    f.command().speed_mps(0.5);  // start_trajectory's validator wants a speed in (0, max]
     f.start_time(to_time_msg(start_ns));
     for (const std::string& n : names) f.vehicles().push_back(n);
     return f;
@@ -466,7 +467,7 @@ TEST_F(FleetCommandLink, OnlyCommandsAddressedToThisVehicleReachItWithTheirStart
   ASSERT_TRUE(w.write(fleet_command(1, 1, {"a", "c"})));            // arm a and c: not b
   ASSERT_TRUE(w.write(fleet_command(2, 5, {"a", "b", "c"}, start)));  // start_trajectory for all three
   command::CommandRequest req;
-  ASSERT_TRUE(poll_within(req, 5000));
+  ASSERT_TRUE(poll_within(req, 5000)) << sub.rejected() << " rejected, last: " << sub.last_rejection().reason.view();
   EXPECT_EQ(req.request_id, 2u);
   EXPECT_EQ(req.kind, command::CommandKind::StartTrajectory);
   EXPECT_TRUE(req.fleet);
@@ -474,7 +475,8 @@ TEST_F(FleetCommandLink, OnlyCommandsAddressedToThisVehicleReachItWithTheirStart
   EXPECT_EQ(sub.fleet_received(), 2u);
   EXPECT_EQ(sub.fleet_not_addressed(), 1u);
   ASSERT_TRUE(w.write(fleet_command(3, 4, {})));  // land: no names, every vehicle
-  ASSERT_TRUE(poll_within(req, 5000));
+  ASSERT_TRUE(poll_within(req, 5000)) << sub.rejected() << " rejected, last: " << sub.last_rejection().reason.view()
+                                      << "; fleet received " << sub.fleet_received();
   EXPECT_EQ(req.request_id, 3u);
   EXPECT_EQ(req.kind, command::CommandKind::Land);
 }
