@@ -173,7 +173,7 @@ TEST(TypeRegistry, FlattensSequencesAndArraysWithIndexedColumns) {
 }
 
 TEST(TypeRegistry, EveryTypeHasItsIdlSchemaWithDependencies) {
-  EXPECT_EQ(all_types().size(), 23u);
+  EXPECT_EQ(all_types().size(), 24u);  // lfc_msgs/msg/FleetCommand the 24th (issue 18)
   for (const auto& t : all_types()) {
     const std::string schema = ros2idl_schema(t);
     const std::string shortname = t.ros_name.substr(t.ros_name.rfind('/') + 1);
@@ -186,6 +186,9 @@ TEST(TypeRegistry, EveryTypeHasItsIdlSchemaWithDependencies) {
                           "IDL: geometry_msgs/msg/Vector3\n", "IDL: geometry_msgs/msg/Quaternion\n"}) {
     EXPECT_NE(odom.find(dep), std::string::npos) << dep;
   }
+  const std::string fleet = ros2idl_schema(*find_type_by_ros_name("lfc_msgs/msg/FleetCommand"));
+  EXPECT_NE(fleet.find("IDL: lfc_msgs/msg/Command\n"), std::string::npos) << "its nested Command's definition";
+  EXPECT_NE(fleet.find("sequence<string<32>, 16> vehicles;"), std::string::npos);
 }
 
 TEST(TypeRegistry, CdrRoundTripOfEveryTypeAndTruncationIsRefused) {
