@@ -115,7 +115,9 @@ void CommandIo::poll_fleet() {
       spdlog::info("fleet: {} heard at ({:.2f}, {:.2f}, {:.2f}) m", fleet_cfg_.members[i].name, ns.pos_W_m[0],
                    ns.pos_W_m[1], ns.pos_W_m[2]);
     }
-    if ((j.stale_mask & bit) != 0 && (stale_logged_ & bit) == 0) {
+    if ((j.stale_mask & bit) == 0) fresh_seen_ |= bit;
+    // Stale is news once the member has been fresh (its first sample alone has no rate yet).
+    if ((j.stale_mask & bit) != 0 && (stale_logged_ & bit) == 0 && (fresh_seen_ & bit) != 0) {
       spdlog::warn("fleet: {} stale (odometry {:.0f} ms old, {:.1f} Hz; fleet.stale_ms {}, min_rate_hz {}): kept as an "
                    "obstacle at ({:.2f}, {:.2f}, {:.2f}) m, its radius growing",
                    fleet_cfg_.members[i].name, static_cast<double>(now - ns.stamp_ns) * 1e-6, ns.rate_hz,
@@ -125,7 +127,7 @@ void CommandIo::poll_fleet() {
     }
   }
   heard_logged_ = heard;
-  stale_logged_ = j.stale_mask;
+  stale_logged_ = j.stale_mask & fresh_seen_;
 }
 
 std::string CommandIo::fleet_refusal(command::CommandRequest& req) const {

@@ -104,6 +104,7 @@ class CommandIo {
   std::array<guidance::FleetMember, kMaxNeighbours> fleet_scratch_{};
   std::uint32_t stale_logged_ = 0;      ///< members last logged stale
   std::uint32_t heard_logged_ = 0;      ///< members whose first sample was logged
+  std::uint32_t fresh_seen_ = 0;        ///< members judged fresh at least once
   std::array<std::uint64_t, kMaxNeighbours> odom_rejects_logged_{};
   std::array<std::int64_t, kMaxNeighbours> odom_reject_log_ns_{};
 };
