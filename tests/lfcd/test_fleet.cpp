@@ -1,6 +1,7 @@
 // A decentralized fleet vehicle (lfc/lfcd/fleet.hpp): its configuration and topic names, the
 // neighbour table's checks, the stale rule, the common start, and the reference stage flying the
 // fleet law on what the table hands it.
+#include "../common/key_table.hpp"
 #include "lfc/lfcd/daemon_config.hpp"
 #include "lfc/lfcd/fleet.hpp"
 #include "source_dir.hpp"
@@ -106,6 +107,18 @@ TEST(FleetConfig, AnotherTopicPrefixBesideANameIsRefused) {
   const std::string e = load_error("a", "\n  topic_prefix: rt/lfc\n", "\n  topic_prefix: rt/other\n");
   EXPECT_NE(e.find("dds.topic_prefix"), std::string::npos) << e;
   EXPECT_NE(e.find("is set by fleet.name"), std::string::npos) << e;
+}
+
+TEST(FleetConfig, EveryNumberKeyComesFromItsTableAndItsRangeIsEnforced) {
+  const test::KeyValues want = {{"stale_ms", 250},        {"min_rate_hz", 8},        {"rate_window_s", 0.5},
+                                {"max_future_ms", 20},    {"stale_growth_mps", 0.3}, {"stale_max_growth_m", 0.7},
+                                {"max_start_delay_s", 30}};
+  const scenario::Scenario no_fleet;
+  const auto doc = [](const std::string& text) { return config::Section::load_string(text, "lfcd.yaml"); };
+  test::expect_members(fleet_config_from_section(doc(test::yaml_lines(want)), no_fleet), FleetConfig::number_keys(), want);
+  test::expect_loading_refuses_each_key(FleetConfig::number_keys(), [&](const std::string& k, const std::string& v) {
+    (void)fleet_config_from_section(doc(k + ": " + v), no_fleet);
+  });
 }
 
 TEST(FleetConfig, OutOfRangeStaleThresholdIsRefusedWithItsKey) {
