@@ -5,7 +5,11 @@ namespace lfc::mcap {
 std::string ros_topic_name(std::string_view dds_topic) {
   constexpr std::string_view kRosTopics = "rt/";
   if (dds_topic.substr(0, kRosTopics.size()) != kRosTopics) return std::string(dds_topic);
-  return "/" + std::string(dds_topic.substr(kRosTopics.size()));
+  // Appended, not `"/" + std::string(...)`: GCC 12 at -O3 reports a false -Wrestrict on that
+  // operator+ (GCC bug 105329).
+  std::string ros("/");
+  ros.append(dds_topic.substr(kRosTopics.size()));
+  return ros;
 }
 
 std::string offered_qos_profiles_yaml(const std::vector<OfferedQos>& writers) {

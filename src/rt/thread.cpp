@@ -58,7 +58,12 @@ void warn_once(bool RtPrivilegeReport::*flag, const std::string& text) {
 
 std::string cpu_list(const std::vector<int>& cpus) {
   std::string out;
-  for (const int c : cpus) out += (out.empty() ? "" : ",") + std::to_string(c);
+  // Appended, not `"," + std::to_string(c)`: GCC 12 at -O3 reports a false -Wrestrict on that
+  // operator+ (GCC bug 105329).
+  for (const int c : cpus) {
+    if (!out.empty()) out += ',';
+    out += std::to_string(c);
+  }
   return out;
 }
 

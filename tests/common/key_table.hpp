@@ -94,7 +94,9 @@ void expect_loading_refuses_each_key(const Table& table, Load load, const std::s
   for (const auto& k : table) {
     const double v = outside(k.range);
     const std::string got = what_of([&] { load(std::string(k.key), config::format_number(v)); });
-    const std::string want = " " + refusal(k, v, path);
+    // Appended, not `" " + refusal(...)`: GCC 12 at -O3 reports a false -Wrestrict on that
+    // operator+ (GCC bug 105329).
+    const std::string want = std::string(" ").append(refusal(k, v, path));
     EXPECT_TRUE(got.ends_with(want)) << k.key << ": got \"" << got << "\", want \"..." << want << "\"";
   }
 }
