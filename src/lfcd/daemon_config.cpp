@@ -58,7 +58,9 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   c.flight = flight_config_from_section(flight_section);
   c.descent = descent_config_from_section(flight_section, c.flight, c.vehicle.mass_kg);
   c.descent.linear_drag_N_per_mps = c.vehicle.linear_drag_N_per_mps;
-  c.can = root.has("can") ? can_config_from_section(root.section("can")) : CanConfig{};
+  // c.can holds the defaults already. Not `has ? load : CanConfig{}`: GCC 12 at -O3 reports a
+  // false -Wmaybe-uninitialized on that temporary's strings when it is destroyed.
+  if (root.has("can")) c.can = can_config_from_section(root.section("can"));
   // The attitude link's graded rules (lfc::flight): the FC flies attitude in attitude mode, and
   // can.ahrs_timeout_ms is where a late ahrs.Solution starts to count.
   c.flight.attitude_by_fc = c.output_mode == OutputMode::kAttitude;

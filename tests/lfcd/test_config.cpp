@@ -200,13 +200,16 @@ TEST(LfcdConfig, TelemetryErrors) {
 // bound is refused at that key with the table's range, and an in-range value lands in its member.
 template <typename T, std::size_t N, typename Load>
 void check_table(const std::array<config::NumberKey<T>, N>& keys, Load load) {
+  // T() (value-initialized), not T{}: GCC 12 at -O3 reports a false -Wmaybe-uninitialized on the
+  // aggregate-initialized CanConfig's strings when it is destroyed.
+  const T defaults = T();
   for (const auto& k : keys) {
     const double above = k.range.max + std::max(1.0, std::abs(k.range.max));  // still distinct when printed
     EXPECT_EQ(error_of([&] { (void)load(doc(std::string(k.key) + ": " + config::format_number(above))); }),
               "lfcd.yaml:1: " + std::string(k.key) + ": " + config::format_number(above) + " is out of range " +
                   k.range.text());
     // 1 % off the default: inside the range, and clear of the keys' cross rules.
-    const double fallback = T{}.*k.field;
+    const double fallback = defaults.*k.field;
     const double inside = fallback != 0.0 ? 1.01 * fallback : k.range.min + 0.5 * (std::min(k.range.max, k.range.min + 1.0) - k.range.min);
     const T c = load(doc(std::string(k.key) + ": " + config::format_number(inside)));
     EXPECT_NEAR(c.*k.field, inside, 1e-6 * (1.0 + inside)) << k.key;
