@@ -23,6 +23,8 @@ if(TARGET lfc::lfcd)
   lfc_test(test_lfcd_bus_health_stage SOURCES test_bus_health_stage.cpp LIBS lfc::lfcd)
   # A fleet vehicle: its configuration, the neighbour table, the stale rule, the common start.
   lfc_test(test_lfcd_fleet SOURCES test_fleet.cpp LIBS lfc::lfcd)
+  # The command thread validates against the configured dds.commands, not the defaults.
+  lfc_test(test_lfcd_command_io SOURCES test_command_io.cpp LIBS lfc::lfcd)
 endif()
 
 # systemd units and networkd files: `systemd-analyze verify` on the service (ExecStart pointed

@@ -61,6 +61,8 @@ class CommandSubscriber {
   [[nodiscard]] std::uint64_t fleet_not_addressed() const noexcept { return fleet_not_addressed_; }
   [[nodiscard]] std::uint64_t fleet_malformed() const noexcept { return fleet_malformed_; }
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
+  /// The limits every command is validated against.
+  [[nodiscard]] const command::CommandLimits& limits() const noexcept { return validator_.limits(); }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   /// The last command poll() rejected itself (validation or replay guard) with its reason, for
   /// the caller's log: the ack carries the same reason.

@@ -31,7 +31,7 @@ CommandIo::CommandIo(dds::Participant& participant, dds::Participant& mocap_part
                      rt::LatestValue<FleetView>* fleet_out)
     : fleet_cfg_(config.fleet),
       stamp_window_ms_(config.dds.command_limits.replay.stamp_window_ms),
-      commands_in_(participant, config.dds.topics, command::CommandLimits{}, fleet_address(config.fleet).get()),
+      commands_in_(participant, config.dds.topics, config.dds.command_limits, fleet_address(config.fleet).get()),
       obstacles_in_(participant, mocap_participant, config.dds.topics.obstacles, config.dds.obstacles, config.dds.mocap),
       mission_name_(config.mission_name),
       commands_(commands),

@@ -58,6 +58,8 @@ class CommandIo {
 
   void start();
   void stop();
+  /// What commands are validated against: dds.commands (limits, replay protection).
+  [[nodiscard]] const command::CommandLimits& command_limits() const noexcept { return commands_in_.limits(); }
   /// The override (kill / shutdown) as last written here; the supervisor sets shutdown.
   void set_shutdown() noexcept;
   /// The obstacle input (counters, bodies); read it after stop().
