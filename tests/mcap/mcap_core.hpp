@@ -31,8 +31,13 @@ struct Facts {
 inline Facts mcap_core_read(const std::string& file, const std::string& extra = "") {
   const std::string dir = LFC_MCAP_READER_DIR;
   Facts f;
-  if (!std::filesystem::exists(std::filesystem::path(dir) / "node_modules" / "@mcap" / "support")) {
-    const auto ci = lfc::dds::test::run("cd " + dir + " && npm ci --no-audit --no-fund");
+  // Tests run in parallel (ctest -j): one installs under the lock, the others wait for it and
+  // then see its marker, written only after a complete install (npm ci empties node_modules
+  // first, marker included), so no test reads a half-made tree or installs over another.
+  if (!std::filesystem::exists(std::filesystem::path(dir) / "node_modules" / ".lfc-installed")) {
+    const auto ci = lfc::dds::test::run(
+        "cd " + dir + " && flock .npm-ci.lock sh -c "
+        "'[ -f node_modules/.lfc-installed ] || { npm ci --no-audit --no-fund && touch node_modules/.lfc-installed; }'");
     if (ci.exit_code != 0) {
       f.exit_code = ci.exit_code;
       f.out = "npm ci in " + dir + " failed:\n" + ci.out;
