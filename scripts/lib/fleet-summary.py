@@ -9,8 +9,10 @@ OUT_DIR/summary.json:
   min_inter_vehicle_margin_m    that minus the pair's body radii (goal >= 0.20 m)
   formation_rms_error_m         over the mission from its start + 5 s, while no slot L + d_i is in
                                 the obstacle's detection zone nor within the vehicles' zone of
-                                another slot: the RMS of p_i - d_i about its mean over the vehicles
-                                (as lfc-scenario's fleet summary)
+                                another slot: the RMS of p_i - d_i about its mean over the vehicles,
+                                from formation_acquired_s on (as lfc-scenario's fleet summary)
+  formation_acquired_s          mission time of the first such sample with every vehicle within
+                                0.10 m of its place (-1: never, and the RMS is then over all of them)
   collision                     a vehicle with the obstacle (the simulator's own check) or two
                                 vehicles closer than their body radii
   vehicles                      per vehicle: name, landed, final_state, deadline_misses (sum over
@@ -28,6 +30,8 @@ import math
 import os
 import re
 import sys
+
+ACQUIRED_M = 0.10  # lfc::scenario::FleetRunner::kFormationAcquired_m
 
 
 def load_track(path):
@@ -106,7 +110,9 @@ def main():
     t_begin = max(tr[0][0] for tr in tracks.values())
     t_end = min(tr[0][-1] for tr in tracks.values())
     min_d, min_margin, pair_collision = float("inf"), float("inf"), False
-    err_sq, err_n = 0.0, 0
+    err_sq, err_n = 0.0, 0  # from the formation's acquisition on
+    all_sq, all_n = 0.0, 0  # from the mission's start + 5 s on
+    acquired_s = None
     rows = []
     t = t_begin
     zone_vehicle = 0.40 + 0.15  # lfc.vehicle_zone_m + vehicle_margin_m beyond the radii (defaults)
@@ -131,9 +137,14 @@ def main():
                 if not in_zone:
                     q = {n: tuple(p[n][k] - offsets.get(n, [0, 0, 0])[k] for k in range(3)) for n in names}
                     mean = tuple(sum(q[n][k] for n in names) / len(names) for k in range(3))
-                    for n in names:
-                        err_sq += sum((q[n][k] - mean[k]) ** 2 for k in range(3))
-                        err_n += 1
+                    e_sq = {n: sum((q[n][k] - mean[k]) ** 2 for k in range(3)) for n in names}
+                    all_sq += sum(e_sq.values())
+                    all_n += len(names)
+                    if acquired_s is not None:
+                        err_sq += sum(e_sq.values())
+                        err_n += len(names)
+                    elif max(e_sq.values()) <= ACQUIRED_M ** 2:
+                        acquired_s = tm
         t += 0.02
     # DIR/measure.txt (scripts/fleet): "start|end NAME epoch_s cpu_ticks tx_bytes rx_bytes".
     cost = {}
@@ -151,6 +162,8 @@ def main():
                            "dds_tx_bytes_per_s": (b[2] - a[2]) / dt, "dds_rx_bytes_per_s": (b[3] - a[3]) / dt}
     except (OSError, ValueError, ZeroDivisionError):
         pass
+    if acquired_s is None:  # never in formation: the error over the whole mission, not a silent gap
+        err_sq, err_n = all_sq, all_n
     vehicles = []
     for n in names:
         s, st = sims[n], stats[n]
@@ -172,6 +185,7 @@ def main():
         "min_inter_vehicle_distance_m": None if math.isinf(min_d) else min_d,
         "min_inter_vehicle_margin_m": None if math.isinf(min_margin) else min_margin,
         "formation_rms_error_m": math.sqrt(err_sq / err_n) if err_n > 0 else None,
+        "formation_acquired_s": acquired_s if acquired_s is not None else -1.0,
         "formation_samples": err_n,
         "collision": pair_collision or any(v["collision"] for v in vehicles),
         "all_landed": all(v["landed"] and v["final_state"] == "DISARMED" for v in vehicles),

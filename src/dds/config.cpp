@@ -1,5 +1,6 @@
 #include "lfc/dds/config.hpp"
 
+#include "lfc/common/vehicle_name.hpp"
 #include "lfc/dds/security.hpp"
 
 #include <filesystem>
@@ -22,6 +23,20 @@ TopicNames TopicNames::with_prefix(const std::string& prefix) {
   t.mode = prefix + "/mode";
   t.health = prefix + "/health";
   return t;
+}
+
+void DdsConfig::put_under_vehicle(const Section& root, const std::string& name) {
+  if (!valid_vehicle_name(name)) {
+    throw root.section("fleet").error("name", "'" + name +
+                                                  "' is not a topic namespace: a letter, then letters, digits or _, at most 31");
+  }
+  if (topics.odom != "rt/lfc/odom") {  // only a dds: section can have changed it
+    throw root.section("dds").error("topic_prefix",
+                                    "is set by fleet.name (rt/" + name + "/lfc); leave it rt/lfc or remove it");
+  }
+  const std::string mocap_topic = topics.mocap_pose;
+  topics = TopicNames::with_prefix(vehicle_topic_prefix(name));
+  topics.mocap_pose = mocap_topic;
 }
 
 std::string default_qos_file() { return config::data_dir() + "/qos/lfc_qos.xml"; }

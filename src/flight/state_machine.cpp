@@ -277,8 +277,13 @@ bool StateMachine::grade_ahrs(const Inputs& in, bool mocap_lost) noexcept {
   const double age_ms = never ? 0.0 : static_cast<double>(in.ahrs_age_ns) / kNsPerMs;
   const auto older_than = [&](double ms) { return never || age_ms > ms; };
   // Nothing can control the vehicle: in attitude mode the flight controller is silent on both
-  // its streams; in motors mode neither the ahrs.Solution nor mocap tells the attitude.
-  const bool nothing = cfg_.attitude_by_fc ? !in.fc_node_online && older_than(cfg_.fc_lost_ms)
+  // its streams, on a bus lfcd hears (its silence counts from the later of its last
+  // ahrs.Solution and the last step without the ESCs' reports: a whole bus unheard, by a link
+  // down or a flood drowning every frame, says nothing of the FC, which flies on by its own
+  // failsafe); in motors mode neither the ahrs.Solution nor mocap tells the attitude.
+  const bool bus_heard_long =
+      bus_unheard_ns_ < 0 || static_cast<double>(in.now_ns - bus_unheard_ns_) > cfg_.fc_lost_ms * kNsPerMs;
+  const bool nothing = cfg_.attitude_by_fc ? !in.fc_node_online && older_than(cfg_.fc_lost_ms) && bus_heard_long
                                            : !in.attitude_online && mocap_lost;
   if (nothing) {
     out_.failsafe = Failsafe::kAttitudeOffline;
@@ -426,6 +431,7 @@ const Output& StateMachine::step(const Inputs& in) noexcept {
     have_last_pos_ = true;
   }
   update_deadline_window(in);
+  if (!in.escs_online) bus_unheard_ns_ = in.now_ns;
   const bool lost =
       !in.mocap_received || (!fresh && static_cast<double>(in.mocap_age_ns) > cfg_.mocap_lost_ms * kNsPerMs);
   const bool escs_ok = in.escs_online && in.escs_healthy;

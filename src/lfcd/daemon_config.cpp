@@ -74,17 +74,9 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   if (root.has("reference")) c.reference = reference_config_from_section(root.section("reference"));
   c.dds = root.has("dds") ? dds::DdsConfig::from_section(root.section("dds")) : dds::DdsConfig::defaults();
   c.fleet = root.has("fleet") ? fleet_config_from_section(root.section("fleet"), sc) : FleetConfig{};
-  if (c.fleet.enabled()) {
-    // ROS 2 namespace style: a fleet vehicle's topics live under its name (the mocap topic is
-    // its own key). An explicit other prefix would hide the vehicle from the others.
-    if (c.dds.topics.odom != "rt/lfc/odom") {
-      throw root.section("dds").error("topic_prefix", "is set by fleet.name (rt/" + c.fleet.name +
-                                                           "/lfc); leave it rt/lfc or remove it");
-    }
-    const std::string mocap_topic = c.dds.topics.mocap_pose;
-    c.dds.topics = dds::TopicNames::with_prefix(fleet_topic_prefix(c.fleet.name));
-    c.dds.topics.mocap_pose = mocap_topic;
-  }
+  // ROS 2 namespace style: a fleet vehicle's topics live under its name (the mocap topic is its
+  // own key).
+  if (c.fleet.enabled()) c.dds.put_under_vehicle(root, c.fleet.name);
   c.stats_file = root.text("stats_file", "");
   root.finish();
   return c;

@@ -13,14 +13,6 @@ using config::Section;
 
 bool finite3(const Vec3& v) noexcept { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
-// ROS 2 name rules for a namespace token: a letter first, then letters, digits, underscores.
-bool valid_name(const std::string& n) {
-  if (n.empty() || n.size() > 31) return false;
-  if (!std::isalpha(static_cast<unsigned char>(n[0]))) return false;
-  return std::all_of(n.begin(), n.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-  });
-}
 }  // namespace
 
 const std::array<config::NumberKey<FleetConfig>, 7>& FleetConfig::number_keys() {
@@ -47,8 +39,6 @@ bool FleetConfig::knows(std::string_view vehicle) const noexcept {
   return vehicle == name || member_index(vehicle).has_value();
 }
 
-std::string fleet_topic_prefix(const std::string& name) { return name.empty() ? "rt/lfc" : "rt/" + name + "/lfc"; }
-
 FleetConfig fleet_config_from_section(const Section& s, const scenario::Scenario& mission) {
   FleetConfig c;
   c.name = s.text("name", "");
@@ -60,7 +50,7 @@ FleetConfig fleet_config_from_section(const Section& s, const scenario::Scenario
   }
   s.finish();
   if (c.name.empty()) return c;
-  if (!valid_name(c.name)) {
+  if (!valid_vehicle_name(c.name)) {
     throw s.error("name", "'" + c.name + "' is not a topic namespace: a letter, then letters, digits or _, at most 31");
   }
   if (!mission.fleet) {
@@ -75,7 +65,7 @@ FleetConfig fleet_config_from_section(const Section& s, const scenario::Scenario
   std::optional<std::size_t> self;
   for (std::size_t i = 0; i < f.vehicles.size(); ++i) {
     if (f.vehicles[i].name == c.name) self = i;
-    if (!valid_name(f.vehicles[i].name)) {
+    if (!valid_vehicle_name(f.vehicles[i].name)) {
       throw s.error("name", "the mission's fleet vehicle '" + f.vehicles[i].name + "' (" + mission.file +
                                 ") is not a topic namespace");
     }
@@ -156,14 +146,14 @@ std::uint32_t NeighbourTable::never_heard() const noexcept {
 FleetJudgement judge_fleet(const FleetConfig& cfg, const FleetView& view, std::int64_t now_ns,
                            std::span<guidance::FleetMember> out) noexcept {
   FleetJudgement j;
-  const std::size_t n = std::min<std::size_t>({view.count, cfg.members.size(), kMaxNeighbours});
+  const std::size_t n = std::min<std::size_t>(cfg.members.size(), kMaxNeighbours);
   for (std::size_t i = 0; i < n; ++i) {
-    const NeighbourSample& s = view.items[i];
-    if (s.seq == 0) {
+    if (i >= view.count || view.items[i].seq == 0) {  // no position known yet
       ++j.never_heard;
       continue;
     }
     if (j.members >= out.size()) break;
+    const NeighbourSample& s = view.items[i];
     const FleetMemberConfig& m = cfg.members[i];
     // Age of the pose itself (its stamp), at this cycle's clock; a sample taken between the
     // cycle's wake-up and now reads as age 0.

@@ -144,9 +144,10 @@ int main(int argc, char** argv) {
     }
     if (!ok) return 3;
     std::printf("%s: %zu vehicles (%s), min inter-vehicle distance %.3f m (margin over the radii %.3f m), "
-                "formation rms %.4f m, collision %s, %.0fx real time\n",
+                "formation rms %.4f m (in formation from %.1f s), collision %s, %.0fx real time\n",
                 fs.name.c_str(), vehicles.size(), fs.graph.c_str(), fs.min_inter_vehicle_distance_m,
-                fs.min_inter_vehicle_margin_m, fs.formation_rms_error_m, fs.collision ? "true" : "false",
+                fs.min_inter_vehicle_margin_m, fs.formation_rms_error_m, fs.formation_acquired_s,
+                fs.collision ? "true" : "false",
                 fs.realtime_factor);
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       const auto& v = fs.vehicles[i];

@@ -354,8 +354,9 @@ FleetSummary FleetRunner::run(std::span<std::ostream* const> csvs) {
   std::vector<char> stopped(n, 0), in_zone(n, 0);
   std::vector<Eigen::Vector3d> hold(n, Eigen::Vector3d::Zero()), ideal(n, Eigen::Vector3d::Zero());
   const guidance::LfcConfig& lc = sc_.gains.lfc;
-  double sq_err = 0.0;
-  long err_count = 0;
+  double sq_err = 0.0, all_sq_err = 0.0;  // from the formation's acquisition on; from the warm-up on
+  long err_count = 0, all_err_count = 0;
+  fs.formation_acquired_s = -1.0;
 
   const long steps = std::lround(sc_.duration_s * Runner::kPhysicsRate_hz);
   for (long k = 0; k <= steps; ++k) {
@@ -424,10 +425,20 @@ FleetSummary FleetRunner::run(std::span<std::ostream* const> csvs) {
       }
       if (moving > 1) {
         centre /= static_cast<double>(moving);
+        double worst_sq = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
           if (stopped[i] != 0) continue;
-          sq_err += (agents[i]->state().pos_W_m - spec.vehicles[i].offset_m - centre).squaredNorm();
-          ++err_count;
+          const double e_sq = (agents[i]->state().pos_W_m - spec.vehicles[i].offset_m - centre).squaredNorm();
+          worst_sq = std::max(worst_sq, e_sq);
+          all_sq_err += e_sq;
+          ++all_err_count;
+          if (fs.formation_acquired_s >= 0.0) {
+            sq_err += e_sq;
+            ++err_count;
+          }
+        }
+        if (fs.formation_acquired_s < 0.0 && worst_sq <= kFormationAcquired_m * kFormationAcquired_m) {
+          fs.formation_acquired_s = t;
         }
       }
     }
@@ -445,6 +456,10 @@ FleetSummary FleetRunner::run(std::span<std::ostream* const> csvs) {
     fs.collision = fs.collision || fs.vehicles.back().collision;
   }
   if (n < 2) fs.min_inter_vehicle_distance_m = fs.min_inter_vehicle_margin_m = -1.0;
+  if (fs.formation_acquired_s < 0.0) {  // never in formation: the error over the whole run, not a silent 0
+    sq_err = all_sq_err;
+    err_count = all_err_count;
+  }
   fs.formation_rms_error_m = err_count > 0 ? std::sqrt(sq_err / static_cast<double>(err_count)) : 0.0;
   const double cpu_s = thread_cpu_s() - cpu_start_s;
   fs.realtime_factor = cpu_s > 0.0 ? sc_.duration_s / cpu_s : 0.0;
@@ -498,6 +513,7 @@ std::string to_json(const FleetSummary& s, bool include_timing) {
                   {"min_inter_vehicle_distance_m", number(s.min_inter_vehicle_distance_m)},
                   {"min_inter_vehicle_margin_m", number(s.min_inter_vehicle_margin_m)},
                   {"formation_rms_error_m", number(s.formation_rms_error_m)},
+                  {"formation_acquired_s", number(s.formation_acquired_s)},
                   {"collision", s.collision},
                   {"vehicles", std::move(vehicles)}};
   if (include_timing) j["realtime_factor"] = number(s.realtime_factor);

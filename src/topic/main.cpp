@@ -48,7 +48,8 @@ const char* kUsageText = R"(usage: lfc-topic [--config FILE] [--domain N] [--qos
                                            and metadata.json (recordings and lfcd's onboard logs)
   types                                    every known type (ROS name, DDS name)
 common: --config FILE reads the daemon YAML's dds: section (domain_id, qos_file, topic_prefix,
-        security.enclave); --enclave DIR joins with that DDS Security enclave (lfc-keystore)
+        security.enclave) and fleet.name (a fleet vehicle's topics: rt/<name>/lfc/...);
+        --enclave DIR joins with that DDS Security enclave (lfc-keystore)
 )";
 
 int run(int argc, char** argv) {
@@ -101,6 +102,11 @@ int run(int argc, char** argv) {
     const auto root = lfc::config::Section::load_file((*cfg)[0]);
     if (!root.has("dds")) throw lfc::config::ConfigError((*cfg)[0] + ": no dds: section");
     c.cfg = DdsConfig::from_section(root.section("dds"));
+    // A fleet vehicle's file: its topics are under its name, as lfcd puts them.
+    if (root.has("fleet")) {
+      const std::string name = root.section("fleet").text("name", "");
+      if (!name.empty()) c.cfg.put_under_vehicle(root, name);
+    }
   }
   if (auto d = a.option("--domain", 1)) c.cfg.domain_id = static_cast<int>(Args::parse_number("--domain", (*d)[0], 0, 232));
   if (auto q = a.option("--qos", 1)) c.cfg.qos_file = (*q)[0];

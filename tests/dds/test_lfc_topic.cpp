@@ -199,6 +199,30 @@ TEST(LfcTopic, QosIncompatibilityIsReportedByName) {
   EXPECT_NE(r.out.find("QoS incompatibility on rt/lfc_test/qos/mode: policy RELIABILITY"), std::string::npos) << r.out;
 }
 
+// --config with a fleet vehicle's file (fleet.name): its topics are under the vehicle's name, as
+// lfcd has them, with their QoS classes: the mode topic is reliable, transient local. Read as an
+// unknown topic (rt/lfc/mode's class not matching), the writer would be best effort and the
+// vehicle's reliable reader would refuse it.
+TEST(LfcTopic, ConfigOfAFleetVehiclePutsItsTopicsUnderItsName) {
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("lfc_topic_fleet_" + std::to_string(::getpid()) + ".yaml")).string();
+  const auto config = [&](const std::string& name) {
+    std::ofstream(file) << "dds:\n  domain_id: " << test_domain() << "\nfleet:\n  name: " << name << "\n";
+  };
+  config("b");
+  Participant p(test_domain(), default_qos_file());
+  const TypeInfo* t = find_type_by_ros_name("lfc_msgs/msg/FlightMode");
+  ReaderBase reliable(p, "rt/b/lfc/mode", t->make_type(), QosClass::State);
+  auto r = run(std::string(LFC_TOPIC_BIN) + " --config " + file +
+               " pub rt/b/lfc/mode --type lfc_msgs/msg/FlightMode --example --wait-subscribers 1 --timeout 10 --count 1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  config("'b/c'");
+  r = run(std::string(LFC_TOPIC_BIN) + " --config " + file + " list --duration 1");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("fleet.name: 'b/c' is not a topic namespace"), std::string::npos) << r.out;
+  std::filesystem::remove(file);
+}
+
 TEST(LfcTopic, RecordWritesMcapThatMcapCoreReadsBackAndExportWritesCsv) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("lfc_record_" + std::to_string(::getpid()));

@@ -696,6 +696,29 @@ TEST_F(FlightAttitudeMode, MotorsStopOnlyWhenTheFlightControllerIsSilentOnBothSt
   EXPECT_EQ(sm.output().last.reason, Reason::kAttitudeOffline);
 }
 
+TEST_F(FlightAttitudeMode, AWholeBusUnheardIsNoSilenceOfTheFlightController) {
+  // A flood drowns every frame for 5.1 s (seen in the guest's fault matrix): no ahrs.Solution, no
+  // NodeStatus, no ESC report. The FC flies on by its own failsafe; lfcd lands, never stops.
+  to_mission();
+  for (int i = 1; i <= 510; ++i) {
+    Inputs in = with_ahrs(10.0 * i, i < 300);
+    in.escs_online = false;
+    run(in);
+  }
+  EXPECT_EQ(sm.output().state, State::kLand);
+  // The bus heard again (the ESCs first, the FC 0.9 s later): still no stop.
+  for (int i = 1; i <= 90; ++i) run(with_ahrs(5100.0 + 10.0 * i, false));
+  EXPECT_EQ(sm.output().state, State::kLand) << "the FC's silence counts on a heard bus only";
+  run(with_ahrs(5, true));
+  EXPECT_EQ(sm.output().state, State::kLand) << "the FC back: the landing goes on";
+  // Silent for good on a heard bus: fc_lost_ms after the bus came back, the motors stop.
+  for (int i = 1; i <= 499; ++i) run(with_ahrs(10.0 * i, false));
+  EXPECT_EQ(sm.output().state, State::kLand);
+  run(with_ahrs(5001, false), 20 * kMs);
+  EXPECT_EQ(sm.output().state, State::kDisarmed);
+  EXPECT_EQ(sm.output().last.reason, Reason::kAttitudeOffline);
+}
+
 TEST_F(FlightAttitudeMode, AStallOfAFewHundredMillisecondsLeavesTheMissionFlying) {
   // The stall that once stopped the motors at 1.2 m: every thread late by 112 ms.
   to_mission();

@@ -96,6 +96,13 @@ if(TARGET lfcd AND "sim" IN_LIST LFC_COMPONENTS AND TARGET lfc-topic AND TARGET 
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/fleet --vehicles 3 --bin $<TARGET_FILE_DIR:lfcd>
             --out ${CMAKE_CURRENT_BINARY_DIR}/sil-fleet)
   set_tests_properties(lfcd.sil.fleet PROPERTIES LABELS sil TIMEOUT 300 RUN_SERIAL TRUE)
+  # A neighbour gone silent: c's lfcd killed (SIGKILL) 10 s into a 20 s mission. Asserts a and b
+  # log c stale (kept as an obstacle, never dropped) and fly on, c's flight controller lands it
+  # by itself, nothing collides, and a and b land and disarm. About 60 s.
+  add_test(NAME lfcd.sil.fleet_stale
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/fleet --vehicles 3 --bin $<TARGET_FILE_DIR:lfcd> --mission-s 20
+            --kill-daemon c:10 --out ${CMAKE_CURRENT_BINARY_DIR}/sil-fleet-stale)
+  set_tests_properties(lfcd.sil.fleet_stale PROPERTIES LABELS sil TIMEOUT 300 RUN_SERIAL TRUE)
   # The matrix's table names exactly these flights (and check_flight.sh describes each kind).
   add_test(NAME lfcd.fault_matrix_doc
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_matrix_doc.sh ${PROJECT_SOURCE_DIR}/docs/fault-matrix.md ${matrix_tests})
@@ -115,8 +122,8 @@ if(TARGET lfcd)
 endif()
 
 # DDS Security end to end (issue 19): lfcd, lfc-topic and lfc-sim with enclaves of a keystore made
-# by scripts/lfc-keystore; every refusal in another process (label unit: UDP DroneCAN mcast:30-31,
-# DDS domains 150-151, any kernel).
+# by scripts/lfc-keystore; every refusal in another process, a fleet vehicle's grants too (label
+# unit: UDP DroneCAN mcast:30-33, DDS domains 150-153, any kernel).
 if(TARGET lfcd AND "sim" IN_LIST LFC_COMPONENTS AND TARGET lfc-topic)
   add_test(NAME lfcd.e2e.dds_security
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/check_dds_security.sh $<TARGET_FILE_DIR:lfcd>

@@ -5,6 +5,7 @@
 #include "lfc/lfcd/daemon_config.hpp"
 #include "lfc/lfcd/fleet.hpp"
 #include "source_dir.hpp"
+#include "stage_inputs.hpp"
 #include "threads/reference_generator/reference_stage.hpp"
 
 #include <gtest/gtest.h>
@@ -61,7 +62,7 @@ TEST(FleetConfig, EmptyNameIsTheSingleVehicleWithTodaysTopicNames) {
   EXPECT_EQ(c.dds.topics.command, "rt/lfc/command");
   EXPECT_EQ(c.dds.topics.command_ack, "rt/lfc/command_ack");
   EXPECT_EQ(c.dds.topics.mocap_pose, "rt/vrpn_mocap/lfc1/pose");
-  EXPECT_EQ(fleet_topic_prefix(""), "rt/lfc");
+  EXPECT_EQ(vehicle_topic_prefix(""), "rt/lfc");
 }
 
 TEST(FleetConfig, NamePutsEveryTopicUnderItAndTakesTheRosterFromTheMission) {
@@ -167,6 +168,14 @@ TEST_F(NeighbourTableTest, NeverHeardMembersAreReportedUntilTheirFirstSample) {
   EXPECT_EQ(j.members, 1u) << "a member never heard has no position: not placed";
 }
 
+TEST_F(NeighbourTableTest, AViewWithoutTheRostersMembersCountsThemNeverHeard) {
+  // The reference generator before the first FleetView arrives: an empty view.
+  std::array<guidance::FleetMember, kMaxNeighbours> out{};
+  const FleetJudgement j = judge_fleet(cfg, FleetView{}, 5000 * kMs, out);
+  EXPECT_EQ(j.never_heard, cfg.members.size());
+  EXPECT_EQ(j.members, 0u);
+}
+
 /// Member 0 heard at 10 Hz for 1 s, the last sample at t_last at (1, 0, 1.2) moving 0.2 m/s in x.
 void feed_10hz(NeighbourTable& table, std::int64_t t_last) {
   for (int i = 10; i >= 0; --i) {
@@ -243,20 +252,10 @@ class FleetStageTest : public ::testing::Test {
     now += 10 * kMs;
     if (fresh_mocap) {
       mocap.seq++;
-      mocap.receive_ns = now - 2 * kMs;
+      mocap_at = now - 2 * kMs;
     }
     mocap.pos_W_m = pos;
-    mocap.vel_valid = true;
-    mocap.valid_at_ns = mocap.receive_ns;
-    mocap.rate_hz = 100.0;
-    ReferenceInputs in;
-    in.mocap = &mocap;
-    in.bus.attitude_online = true;
-    in.bus.fc_node_online = true;
-    in.bus.escs_online = true;
-    in.bus.escs_healthy = true;
-    in.bus.stamp_ns = now - 1 * kMs;
-    in.bus.ahrs_stamp_ns = now - 3 * kMs;
+    ReferenceInputs in = test::healthy_inputs(mocap, now, now - mocap_at);
     in.commands = commands;
     in.fleet = &table.view();
     const ReferenceOutputs o = stage.step(in, now);
@@ -285,6 +284,7 @@ class FleetStageTest : public ::testing::Test {
   ReferenceStage stage;
   NeighbourTable table;
   MocapState mocap{};
+  std::int64_t mocap_at = 0;  // the last fresh sample's arrival
   Arr3 pos{};
   std::int64_t now = 1000 * kMs;
 };

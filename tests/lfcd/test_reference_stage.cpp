@@ -3,6 +3,7 @@
 
 #include "lfc/lfcd/daemon_config.hpp"
 #include "source_dir.hpp"
+#include "stage_inputs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,18 +26,7 @@ class ReferenceStageTest : public ::testing::Test {
     now += 10 * kMs;
     mocap.seq++;
     mocap.pos_W_m = pos;
-    mocap.vel_valid = true;
-    mocap.receive_ns = now - static_cast<std::int64_t>(mocap_age_ms * 1e6);
-    mocap.valid_at_ns = mocap.receive_ns;
-    mocap.rate_hz = 100.0;
-    ReferenceInputs in;
-    in.mocap = &mocap;
-    in.bus.attitude_online = true;
-    in.bus.fc_node_online = true;
-    in.bus.escs_online = true;
-    in.bus.escs_healthy = true;
-    in.bus.stamp_ns = now - 1 * kMs;
-    in.bus.ahrs_stamp_ns = now - 3 * kMs;
+    ReferenceInputs in = test::healthy_inputs(mocap, now, static_cast<std::int64_t>(mocap_age_ms * 1e6));
     in.obstacles = obstacles.count > 0 ? &obstacles : nullptr;
     in.commands = commands;
     return stage.step(in, now);

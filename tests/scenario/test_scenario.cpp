@@ -427,6 +427,10 @@ TEST(Fleet, ATriangleOpensAroundTheExperimentsObstacleAndClosesAgain) {
   const FleetSummary fs = run_fleet(sc);
   expect_fleet_safe(fs);
   EXPECT_LE(fs.formation_rms_error_m, 0.05);
+  // A slot is in the obstacle's zone from the warm-up to about 88 s (the slow circle passes it):
+  // the formation is judged once it has closed again, and is then within the goal.
+  EXPECT_GT(fs.formation_acquired_s, Runner::kWarmup_s);
+  EXPECT_LT(fs.formation_acquired_s, sc.duration_s - 10.0) << "closed again with time to keep it";
   // Every vehicle's path met the obstacle's field (the formation opened): each deviated.
   for (std::size_t i = 0; i < fs.vehicles.size(); ++i) {
     EXPECT_GE(fs.vehicles[i].zone_exit_time_s, 0.0) << fs.names[i] << ": its slot never met the zone";
@@ -441,6 +445,19 @@ TEST(Fleet, FourVehiclesSwapToTheAntipodesByMutualAvoidanceAlone) {
   const FleetSummary fs = run_fleet(sc);
   expect_fleet_safe(fs);
   for (const Summary& v : fs.vehicles) EXPECT_GT(v.max_deviation_m, 2.9) << "it crossed the circle";
+  // They start out of formation (each at its slot's antipode): the formation is judged once it is
+  // acquired, after the swap, and it is then kept within the goal.
+  EXPECT_GT(fs.formation_acquired_s, 10.0) << "in formation before the swap";
+  EXPECT_LT(fs.formation_acquired_s, sc.duration_s - 10.0) << "the swap left too little time in formation";
+  EXPECT_LE(fs.formation_rms_error_m, 0.05);
+}
+
+TEST(Fleet, AFleetThatNeverFormsIsJudgedOnItsWholeRun) {
+  Scenario sc = Scenario::load(kRoot + "/config/scenarios/fleet_antipodal_swap.yaml");
+  sc.duration_s = 8.0;  // ends mid-swap, never in formation
+  const FleetSummary fs = run_fleet(sc);
+  EXPECT_EQ(fs.formation_acquired_s, -1.0);
+  EXPECT_GT(fs.formation_rms_error_m, 0.5) << "the transit's error, not a silent 0";
 }
 
 TEST(Fleet, TheOthersPassAVehicleThatStoppedAndKeepTheirFormation) {
@@ -533,7 +550,7 @@ TEST(Cli, AFleetWritesEachVehiclesFilesAndTheFleetSummary) {
   }
   std::ifstream j(dir / "summary.json");
   const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"min_inter_vehicle_distance_m\"", "\"formation_rms_error_m\"", "\"collision\": false",
+  for (const char* key : {"\"min_inter_vehicle_distance_m\"", "\"formation_rms_error_m\"", "\"formation_acquired_s\"", "\"collision\": false",
                           "\"vehicles\"", "\"name\": \"south\""}) {
     EXPECT_NE(text.find(key), std::string::npos) << key << " in " << text;
   }

@@ -50,6 +50,13 @@ struct TopicNames {
 };
 
 struct DdsConfig {
+  /// Puts every topic but the mocap one under the fleet vehicle `name` (vehicle_topic_prefix):
+  /// what `fleet.name` in `root` (a daemon YAML) does, for lfcd and for lfc-topic --config.
+  /// Throws ConfigError naming fleet.name when the name is not valid_vehicle_name, or
+  /// dds.topic_prefix when that was set to another prefix than rt/lfc (it would hide the vehicle
+  /// from the others).
+  void put_under_vehicle(const config::Section& root, const std::string& name);
+
   int domain_id = 0;
   std::string qos_file;  // absolute path after loading; defaults to the installed profile
   TopicNames topics;

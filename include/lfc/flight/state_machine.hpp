@@ -289,6 +289,7 @@ class StateMachine {
   std::int64_t blind_until_ns_ = 0;
   std::int64_t fence_hold_until_ns_ = 0;
   std::int64_t window_start_ns_ = -1;
+  std::int64_t bus_unheard_ns_ = -1;  ///< the last step without every ESC's report (-1: none yet)
   std::array<std::uint64_t, kMaxLoops> window_start_misses_{};
   bool deadline_tripped_ = false;
   bool window_over_ = false;          ///< the current window has had its burst

@@ -28,6 +28,7 @@
 #include "lfc/common/config.hpp"
 #include "lfc/common/eigen_edge.hpp"
 #include "lfc/common/values.hpp"
+#include "lfc/common/vehicle_name.hpp"
 #include "lfc/guidance/lfc_generator.hpp"
 #include "lfc/mocap/filter.hpp"
 #include "lfc/scenario/scenario.hpp"
@@ -76,9 +77,6 @@ struct FleetConfig {
 
   static const std::array<config::NumberKey<FleetConfig>, 7>& number_keys();
 };
-
-/// Topic prefix of a fleet vehicle, ROS 2 namespace style: rt/<name>/lfc ("" -> rt/lfc).
-std::string fleet_topic_prefix(const std::string& name);
 
 /// Parses lfcd's `fleet:` section (keys: name, command_topic and the number keys above) and,
 /// with a name, takes the roster from the mission's `fleet:` section: the name must be one of its
@@ -143,7 +141,8 @@ struct FleetJudgement {
   std::uint32_t stale_mask = 0;  ///< bit j: member j stale
 };
 
-/// The members of `view` as guidance::FleetMember (at most out.size()) at now_ns. RT-safe.
+/// The members of `view` as guidance::FleetMember (at most out.size()) at now_ns; a member of
+/// cfg beyond view.count, or never heard in it, is counted in never_heard. RT-safe.
 FleetJudgement judge_fleet(const FleetConfig& cfg, const FleetView& view, std::int64_t now_ns,
                            std::span<guidance::FleetMember> out) noexcept;
 

@@ -86,8 +86,12 @@ class Runner {
 /// min_inter_vehicle_distance_m (centre to centre, every pair, every plant step) and its margin
 /// over the pair's body radii, formation_rms_error_m (over t >= kWarmup_s while no moving
 /// vehicle's ideal reference is in an obstacle's detection zone or another vehicle's zone: the
-/// RMS of (p_i - d_i) minus their mean over the moving vehicles), collision (a vehicle with an
-/// obstacle, or two vehicles closer than their radii).
+/// RMS of (p_i - d_i) minus their mean over the moving vehicles, from formation_acquired_s on),
+/// formation_acquired_s (the first such sample with every moving vehicle within
+/// kFormationAcquired_m of its place: a fleet that starts out of formation, as in a swap, is
+/// judged on keeping it, not on the transit; -1 when never, and then the RMS is over every
+/// sample from the warm-up on), collision (a vehicle with an obstacle, or two vehicles closer
+/// than their radii).
 struct FleetSummary {
   std::string name;
   double duration_s = 0.0;
@@ -95,6 +99,7 @@ struct FleetSummary {
   double min_inter_vehicle_distance_m = 0.0;
   double min_inter_vehicle_margin_m = 0.0;  ///< min over pairs of distance - (r_i + r_j)
   double formation_rms_error_m = 0.0;
+  double formation_acquired_s = -1.0;
   bool collision = false;
   std::vector<std::string> names;
   std::vector<Summary> vehicles;
@@ -108,6 +113,9 @@ struct FleetSummary {
 /// vehicle is no one's neighbour, but everyone's obstacle).
 class FleetRunner {
  public:
+  /// The settling band of formation_acquired_s: twice the formation goal (5 cm).
+  static constexpr double kFormationAcquired_m = 0.10;
+
   explicit FleetRunner(const Scenario& scenario);  ///< scenario.fleet must be set
   /// csvs[i] (null: none) receives vehicle i's trajectory rows, as Runner's.
   FleetSummary run(std::span<std::ostream* const> csvs);

@@ -47,7 +47,7 @@ CommandIo::CommandIo(dds::Participant& participant, dds::Participant& mocap_part
     neighbours_ = std::make_unique<NeighbourTable>(fleet_cfg_);
     std::string names;
     for (const FleetMemberConfig& m : fleet_cfg_.members) {
-      const std::string topic = fleet_topic_prefix(m.name) + "/odom";
+      const std::string topic = vehicle_topic_prefix(m.name) + "/odom";
       odom_in_.push_back(
           std::make_unique<dds::Reader<nav_msgs::msg::OdometryPubSubType>>(participant, topic, dds::QosClass::Stream));
       odom_in_.back()->get()->get_statuscondition().set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());

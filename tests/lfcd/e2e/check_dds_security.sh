@@ -16,8 +16,12 @@
 #   phase 3 (domain 152, mcast:32, a keystore made with --mocap open, lfcd's mocap protected):
 #          Fast DDS 2.9.1's secure participant does not match a pose writer without security;
 #   phase 4 (the same, lfcd with dds.security.mocap open): a pose writer without security
-#          reaches lfcd (its second, unauthenticated participant), and still cannot command it.
-# Label unit: any kernel (UDP DroneCAN, no vcan), domains 150-152 and buses mcast:30-32 only.
+#          reaches lfcd (its second, unauthenticated participant), and still cannot command it;
+#   phase 5 (domain 153, mcast:33, lfcd alone as fleet vehicle b of the triangle, enclave made
+#          with --fleet-vehicle b): a fleet operator (--fleet-vehicle '*') commands it on
+#          rt/b/lfc/command and on the fleet's rt/fleet/command, each answered on
+#          rt/b/lfc/command_ack; the single vehicle's operator (rt/lfc) can do neither.
+# Label unit: any kernel (UDP DroneCAN, no vcan), domains 150-153 and buses mcast:30-33 only.
 . "$(dirname "$0")/security_common.sh"
 ks=$tmp/ks
 {
@@ -27,6 +31,8 @@ ks=$tmp/ks
     "$keystore" enclave "$ks" view --role viewer &&
     "$keystore" enclave "$ks" mocap --role mocap &&
     "$keystore" enclave "$ks" old --role vehicle --not-after 2025-01-01T00:00:00 &&
+    "$keystore" enclave "$ks" fb --role vehicle --fleet-vehicle b &&
+    "$keystore" enclave "$ks" fop --role operator --fleet-vehicle '*' &&
     "$keystore" init "$tmp/other" && "$keystore" enclave "$tmp/other" foreign --role vehicle &&
     cp -r "$ks/enclaves/veh" "$ks/enclaves/foreign" &&
     cp "$tmp/other/enclaves/foreign/permissions.p7s" "$ks/enclaves/foreign/permissions.p7s"
@@ -205,10 +211,49 @@ accepted=$(jq -r '.mocap.accepted' "$tmp/stats-152.json" 2>/dev/null)
 check "mocap open: a driver without security reaches lfcd (received: $received, accepted: $accepted)" \
   "[ '${received:-0}' -gt 100 ] 2>/dev/null && [ '${accepted:-0}' -gt 100 ] 2>/dev/null"
 
+# --- phase 5: a fleet vehicle (domain 153, mcast:33, lfcd alone) ---------------------------------
+"$keystore" enclave "$ks" fbad --role vehicle --fleet-vehicle '*' > "$tmp/fbad.out" 2>&1
+rc=$?
+check "keystore: a vehicle enclave for every fleet vehicle is refused (exit $rc)" \
+  "[ $rc = 2 ] && grep -qF \"only an operator or a viewer acts for every vehicle\" $tmp/fbad.out"
+check "keystore: the fleet vehicle's grants are its rt/b/lfc topics and the fleet command" \
+  "grep -qF '<topic>rt/b/lfc/command</topic>' $ks/enclaves/fb/permissions.xml &&
+   grep -qF '<topic>rt/fleet/command</topic>' $ks/enclaves/fb/permissions.xml &&
+   grep -qF '<topic>rt/*/lfc/command</topic>' $ks/enclaves/fop/permissions.xml"
+secure_config lfcd.yaml 153 mcast:33 "$ks/enclaves/fb" "$tmp/lfcd5.yaml"
+sed -i -e 's#^mission: experiment_arc$#mission: fleet_triangle_sil#' -e 's#^  name: "" #  name: "b" #' "$tmp/lfcd5.yaml"
+"$bin/lfcd" --config "$tmp/lfcd5.yaml" > "$tmp/lfcd5.log" 2>&1 &
+lfcd_pid=$!
+pids+=("$lfcd_pid")
+wait_log "$tmp/lfcd5.log" 'threads up' 60
+check "fleet vehicle b up with its enclave, topics rt/b/lfc/..." \
+  "grep -qF 'DDS Security enclave $ks/enclaves/fb' $tmp/lfcd5.log && grep -qF 'fleet: vehicle b (offset' $tmp/lfcd5.log"
+topic --domain 153 --enclave "$ks/enclaves/fop" pub rt/b/lfc/command --command disarm --request-id 20 \
+  --timeout 20 --ack-timeout 10 > "$tmp/fop1.out" 2>&1
+check "fleet operator: its command on rt/b/lfc/command is answered" "grep -q '^ack request_id 20: ' $tmp/fop1.out"
+topic --domain 153 --enclave "$ks/enclaves/fop" pub rt/fleet/command --fleet-command arm --vehicles b --request-id 21 \
+  --timeout 20 --ack-timeout 10 > "$tmp/fop2.out" 2>&1
+check "fleet operator: its fleet command is answered by b" "grep -q '^ack b request_id 21: ' $tmp/fop2.out"
+topic --domain 153 --enclave "$ks/enclaves/op" pub rt/fleet/command --fleet-command arm --vehicles b --request-id 22 \
+  --timeout 5 --ack-timeout 3 > "$tmp/op5a.out" 2>&1
+rc=$?
+check "the single vehicle's operator: no fleet command writer (exit $rc)" \
+  "[ $rc = 3 ] && grep -q 'rt/fleet/command topic not found in allow rule' $tmp/op5a.out && ! grep -q '^ack' $tmp/op5a.out"
+topic --domain 153 --enclave "$ks/enclaves/op" pub rt/b/lfc/command --command disarm --request-id 23 \
+  --timeout 5 --ack-timeout 3 > "$tmp/op5b.out" 2>&1
+rc=$?
+check "the single vehicle's operator: no command to b either (exit $rc)" \
+  "[ $rc = 3 ] && grep -q 'rt/b/lfc/command topic not found in allow rule' $tmp/op5b.out && ! grep -q '^ack' $tmp/op5b.out"
+kill -TERM "$lfcd_pid"
+wait "$lfcd_pid"
+check "b saw the fleet operator's two commands and nothing else" \
+  "[ \"\$(grep -o 'command [a-z_]* (id [0-9]*)' $tmp/lfcd5.log | sort -u | wc -l)\" = 2 ] && grep -q 'command disarm (id 20)' $tmp/lfcd5.log &&
+   grep -q 'command arm (id 21)' $tmp/lfcd5.log"
+
 if [ $fail != 0 ]; then
-  for f in open.out view.out view_cmd.out view_mode.out forged.out op1.out op2.out fly.out old.log foreign.log; do
+  for f in fbad.out fop1.out fop2.out op5a.out op5b.out open.out view.out view_cmd.out view_mode.out forged.out op1.out op2.out fly.out old.log foreign.log; do
     echo "--- $f"; tail -5 "$tmp/$f"
   done
-  echo "--- lfcd"; tail -20 "$tmp/lfcd.log"; echo "--- lfcd2"; tail -20 "$tmp/lfcd2.log"; echo "--- lfcd3"; tail -10 "$tmp/lfcd3.log"; echo "--- lfcd4"; tail -10 "$tmp/lfcd4.log"; echo "--- sim"; tail -10 "$tmp/sim.log"
+  echo "--- lfcd"; tail -20 "$tmp/lfcd.log"; echo "--- lfcd2"; tail -20 "$tmp/lfcd2.log"; echo "--- lfcd3"; tail -10 "$tmp/lfcd3.log"; echo "--- lfcd4"; tail -10 "$tmp/lfcd4.log"; echo "--- lfcd5"; tail -20 "$tmp/lfcd5.log"; echo "--- sim"; tail -10 "$tmp/sim.log"
 fi
 exit $fail

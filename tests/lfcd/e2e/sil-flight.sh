@@ -261,8 +261,12 @@ host_fault() {  # host_fault KIND [ARG]: see LFC_SIL_HOST_FAULT; runs in the bac
       timeout "$arg" cangen vcan0 -g 0 -e -i 3>&- 4>&- 5>&- > /dev/null 2>&1 &
       ;;
     cpu_hog)
-      local s; s=$(printf '%d.%03d' $((arg / 1000)) $((arg % 1000)))
-      timeout "$s" chrt -f "${LFC_SIL_HOG_PRIORITY:-26}" taskset -c 0 bash -c 'while :; do :; done' 3>&- 4>&- 5>&- &
+      # The loop ends itself by the clock (vDSO, no timer). On PREEMPT_RT the timer of `timeout`
+      # expires in CPU 0's ktimers thread (SCHED_FIFO 1), which this loop starves: in the guest a
+      # hog stopped by `timeout` alone never stopped, and CPU 0 was lost for good. `timeout` stays
+      # as the backstop of a kernel without that trap.
+      timeout 10 chrt -f "${LFC_SIL_HOG_PRIORITY:-26}" taskset -c 0 bash -c \
+        'end=$(( ${EPOCHREALTIME/./} + $0 * 1000 )); while (( ${EPOCHREALTIME/./} < end )); do :; done' "$arg" 3>&- 4>&- 5>&- &
       ;;
     *) log "unknown host fault $kind"; status=1 ;;
   esac

@@ -33,6 +33,11 @@ const MocapState& mocap_of(const ReferenceInputs& in) noexcept {
   static const MocapState kNone{};
   return in.mocap != nullptr ? *in.mocap : kNone;
 }
+// The fleet's odometry of a step: nothing received yet reads as no member heard.
+const FleetView& fleet_of(const ReferenceInputs& in) noexcept {
+  static const FleetView kNothingHeard{};
+  return in.fleet != nullptr ? *in.fleet : kNothingHeard;
+}
 }  // namespace
 
 flight::Inputs ReferenceStage::judge(const ReferenceInputs& in, std::int64_t now_ns) const noexcept {
@@ -95,9 +100,7 @@ ReferenceOutputs ReferenceStage::step(const ReferenceInputs& in, std::int64_t no
   last_cycle_ns_ = now_ns;
   metrics_updated_ = false;
   if (cfg_.fleet.enabled()) {
-    static const FleetView kNoFleet{};
-    fleet_judgement_ = judge_fleet(cfg_.fleet, in.fleet != nullptr ? *in.fleet : kNoFleet, now_ns, fleet_members_);
-    if (in.fleet == nullptr) fleet_judgement_.never_heard = cfg_.fleet.members.size();
+    fleet_judgement_ = judge_fleet(cfg_.fleet, fleet_of(in), now_ns, fleet_members_);
   }
   build_reference(o, m, in.obstacles, now_ns, dt_s);
   ref_.mocap_fresh = f.mocap_received && static_cast<double>(f.mocap_age_ns) <= cfg_.flight.mocap_stale_ms * 1e6;
@@ -172,15 +175,13 @@ void ReferenceStage::build_reference(const flight::Output& o, const MocapState& 
         }
         const guidance::VehicleSample vehicle{p, v};
         const std::span<const guidance::ObstacleState> obstacle_span(obstacles_.data(), n);
-        Eigen::Vector3d slot_offset = Eigen::Vector3d::Zero();
-        if (cfg_.fleet.enabled()) {
-          slot_offset = eig(cfg_.fleet.offset_m);
-          const guidance::Fleet fleet{slot_offset, std::span<const guidance::FleetMember>(fleet_members_.data(),
-                                                                                           fleet_judgement_.members)};
-          lfc_.step(leader, vehicle, obstacle_span, fleet, dt_s);
-        } else {
-          lfc_.step(leader, vehicle, obstacle_span, dt_s);
-        }
+        // A single vehicle is a fleet of one (no offset, no members): bit for bit the single
+        // generator's step (Fleet.AFleetOfOneIsTheSingleGeneratorBitForBit).
+        const Eigen::Vector3d slot_offset =
+            cfg_.fleet.enabled() ? Eigen::Vector3d(eig(cfg_.fleet.offset_m)) : Eigen::Vector3d(Eigen::Vector3d::Zero());
+        const guidance::Fleet fleet{slot_offset, std::span<const guidance::FleetMember>(fleet_members_.data(),
+                                                                                         fleet_judgement_.members)};
+        lfc_.step(leader, vehicle, obstacle_span, fleet, dt_s);
         r = lfc_.output().pos_W_m;
         rv = lfc_.output().vel_W_mps;
         ra = lfc_.output().acc_W_mps2;
