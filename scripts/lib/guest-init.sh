@@ -33,6 +33,11 @@ for m in net/can/can.ko drivers/net/can/dev/can-dev.ko net/can/can-raw.ko driver
          net/sched/sch_plug.ko; do
   insmod "$moddir/$m" || fail "insmod $m"
 done
+# A bridge and veth pairs: several hosts in network namespaces (scripts/fleet). Not needed by
+# the CAN tests, so a missing one is said, not fatal.
+for m in net/llc/llc.ko net/802/stp.ko net/bridge/bridge.ko drivers/net/veth.ko; do
+  [ -f "$moddir/$m" ] && insmod "$moddir/$m" 2>/dev/null || echo "guest-init: $m not loaded (network namespaces joined by a bridge need it)"
+done
 ip link set lo up || fail "loopback up"
 for dev in vcan0 vcan1; do
   { ip link add dev $dev type vcan && ip link set $dev up; } || fail "create $dev"
