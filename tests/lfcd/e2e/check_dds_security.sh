@@ -63,10 +63,7 @@ lfcd_config 150 mcast:30 veh "$tmp/lfcd.yaml"
 rc=$?
 check "lfcd --check-config accepts the vehicle enclave and names it (exit $rc)" \
   "[ $rc = 0 ] && grep -qF 'dds.security.enclave: $ks/enclaves/veh' $tmp/check.out"
-"$bin/lfcd" --config "$tmp/lfcd.yaml" > "$tmp/lfcd.log" 2>&1 &
-lfcd_pid=$!
-pids+=("$lfcd_pid")
-wait_log "$tmp/lfcd.log" 'threads up' 60
+start_lfcd "$tmp/lfcd.yaml" "$tmp/lfcd.log"
 check "lfcd's start-up line names its enclave" "grep -qF 'DDS Security enclave $ks/enclaves/veh' $tmp/lfcd.log"
 
 topic --domain 150 pub rt/lfc/command --command arm --timeout 5 --ack-timeout 3 > "$tmp/open.out" 2>&1
@@ -169,10 +166,7 @@ open_ks=$tmp/ks_open
 { "$keystore" init "$open_ks" --mocap open && "$keystore" enclave "$open_ks" veh --role vehicle; } >> "$tmp/keystore.log" 2>&1 ||
   { echo "FAIL: keystore with --mocap open"; exit 1; }
 secure_config lfcd.yaml 152 mcast:32 "$open_ks/enclaves/veh" "$tmp/lfcd3.yaml"
-"$bin/lfcd" --config "$tmp/lfcd3.yaml" > "$tmp/lfcd3.log" 2>&1 &
-lfcd_pid=$!
-pids+=("$lfcd_pid")
-wait_log "$tmp/lfcd3.log" 'threads up' 60
+start_lfcd "$tmp/lfcd3.yaml" "$tmp/lfcd3.log"
 topic --domain 152 pub rt/vrpn_mocap/lfc1/pose --pose 0 0 1 --rate 100 --count 200 > "$tmp/open_pose.out" 2>&1
 kill -TERM "$lfcd_pid"
 wait "$lfcd_pid"
@@ -193,10 +187,7 @@ rc=$?
 check "lfcd --check-config names the open mocap (exit $rc)" \
   "[ $rc = 0 ] && grep -qF 'dds.security.mocap: open' $tmp/check4.out"
 rm -f "$tmp/stats-152.json"
-"$bin/lfcd" --config "$tmp/lfcd4.yaml" > "$tmp/lfcd4.log" 2>&1 &
-lfcd_pid=$!
-pids+=("$lfcd_pid")
-wait_log "$tmp/lfcd4.log" 'threads up' 60
+start_lfcd "$tmp/lfcd4.yaml" "$tmp/lfcd4.log"
 check "lfcd's start-up line says the mocap is open (unauthenticated)" \
   "grep -qF 'mocap open (unauthenticated)' $tmp/lfcd4.log && grep -qF 'read without authentication' $tmp/lfcd4.log"
 topic --domain 152 pub rt/vrpn_mocap/lfc1/pose --pose 0 0 1 --rate 100 --count 200 --wait-subscribers 1 > "$tmp/open_pose4.out" 2>&1
@@ -222,10 +213,7 @@ check "keystore: the fleet vehicle's grants are its rt/b/lfc topics and the flee
    grep -qF '<topic>rt/*/lfc/command</topic>' $ks/enclaves/fop/permissions.xml"
 secure_config lfcd.yaml 153 mcast:33 "$ks/enclaves/fb" "$tmp/lfcd5.yaml"
 sed -i -e 's#^mission: experiment_arc$#mission: fleet_triangle_sil#' -e 's#^  name: "" #  name: "b" #' "$tmp/lfcd5.yaml"
-"$bin/lfcd" --config "$tmp/lfcd5.yaml" > "$tmp/lfcd5.log" 2>&1 &
-lfcd_pid=$!
-pids+=("$lfcd_pid")
-wait_log "$tmp/lfcd5.log" 'threads up' 60
+start_lfcd "$tmp/lfcd5.yaml" "$tmp/lfcd5.log"
 check "fleet vehicle b up with its enclave, topics rt/b/lfc/..." \
   "grep -qF 'DDS Security enclave $ks/enclaves/fb' $tmp/lfcd5.log && grep -qF 'fleet: vehicle b (offset' $tmp/lfcd5.log"
 topic --domain 153 --enclave "$ks/enclaves/fop" pub rt/b/lfc/command --command disarm --request-id 20 \

@@ -66,10 +66,7 @@ check "control: the marker is in the clear on the wire" "grep -aq $marker $tmp/o
 # --- secured ------------------------------------------------------------------------------------
 secure_config lfcd.yaml 157 mcast:37 "$ks/enclaves/veh" "$tmp/lfcd.yaml" "qos_file: $tmp/udp_qos.xml"
 capture_start secure 157
-"$bin/lfcd" --config "$tmp/lfcd.yaml" > "$tmp/lfcd.log" 2>&1 &
-lfcd_pid=$!
-pids+=("$lfcd_pid")
-wait_log "$tmp/lfcd.log" 'threads up' 60
+start_lfcd "$tmp/lfcd.yaml" "$tmp/lfcd.log"
 topic --domain 157 --enclave "$ks/enclaves/op" pub rt/lfc/command --command start_trajectory --trajectory $marker \
   --target 0 0 1 --ack-timeout 10 --timeout 20 > "$tmp/secure_pub.out" 2>&1
 kill -TERM "$lfcd_pid"

@@ -20,6 +20,12 @@ wait_log() {  # wait_log FILE REGEX SECONDS
   for ((i = 0; i < $3 * 10; i++)); do grep -qE "$2" "$1" && return 0; sleep 0.1; done
   return 1
 }
+start_lfcd() {  # start_lfcd CONFIG LOG: lfcd in the background ($lfcd_pid), until it says its threads are up
+  "$bin/lfcd" --config "$1" > "$2" 2>&1 &
+  lfcd_pid=$!
+  pids+=("$lfcd_pid")
+  wait_log "$2" 'threads up' 60
+}
 # secure_config CONFIG DOMAIN BUS ENCLAVE_DIR OUT [DDS_LINE]: config/CONFIG (lfcd.yaml, sim.yaml)
 # on DDS domain DOMAIN and DroneCAN bus BUS, with dds.security.enclave ENCLAVE_DIR (and one more
 # line DDS_LINE in its dds section), lfcd's stats to $tmp/stats-DOMAIN.json, its onboard logs to
