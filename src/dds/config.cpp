@@ -28,7 +28,7 @@ TopicNames TopicNames::with_prefix(const std::string& prefix) {
 void DdsConfig::put_under_vehicle(const Section& root, const std::string& name) {
   if (!valid_vehicle_name(name)) {
     throw root.section("fleet").error("name", "'" + name +
-                                                  "' is not a topic namespace: a letter, then letters, digits or _, at most 31");
+                                                  "' is not a topic namespace: " + kVehicleNameRule);
   }
   if (topics.odom != "rt/lfc/odom") {  // only a dds: section can have changed it
     throw root.section("dds").error("topic_prefix",

@@ -1,7 +1,6 @@
 #include "lfc/lfcd/fleet.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -51,7 +50,7 @@ FleetConfig fleet_config_from_section(const Section& s, const scenario::Scenario
   s.finish();
   if (c.name.empty()) return c;
   if (!valid_vehicle_name(c.name)) {
-    throw s.error("name", "'" + c.name + "' is not a topic namespace: a letter, then letters, digits or _, at most 31");
+    throw s.error("name", "'" + c.name + "' is not a topic namespace: " + kVehicleNameRule);
   }
   if (!mission.fleet) {
     throw s.error("name", "a fleet vehicle needs a mission with a fleet: section (its roster); " + mission.file +

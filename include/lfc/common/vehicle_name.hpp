@@ -9,6 +9,9 @@
 
 namespace lfc {
 
+/// The rule valid_vehicle_name checks, for error messages.
+inline constexpr const char* kVehicleNameRule = "a letter, then letters, digits or _, at most 31";
+
 /// Whether `name` may name a fleet vehicle: a ROS 2 namespace token (a letter, then letters,
 /// digits or '_'), at most 31 characters.
 [[nodiscard]] inline bool valid_vehicle_name(const std::string& name) noexcept {
