@@ -34,6 +34,10 @@ mission: experiment_arc
 # (docs/architecture.md, "The test guest") flies at these settings; on a companion computer
 # 2000 us is ample.
 threads:
+  # The CPUs of every other thread (the DDS library's receive and event threads, the logger,
+  # telemetry, commands, the supervisor); [] = any. docs/runtime.md, "Placement", has the
+  # measurement behind the shipped placement.
+  others_cpus: []
   mocap_input:
     name: lfc-mocap
     priority: 26

@@ -7,6 +7,7 @@ add_library(lfc_bench_core STATIC
   cyclictest.cpp
   report.cpp
   stages.cpp
+  flight.cpp
 )
 add_library(lfc::bench_core ALIAS lfc_bench_core)
 target_include_directories(lfc_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,12 +5,15 @@
 #include "lfc/common/clock.hpp"
 
 #include <linux/can.h>
+#include <sys/types.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <thread>
 #include <fstream>
@@ -100,6 +103,10 @@ DaemonStage::DaemonStage(const DaemonStageConfig& cfg) : cfg_(cfg) {
     stamper_ = std::make_unique<CanStamper>(cfg_.can_interface, cfg_.mcast, std::size_t{1} << 20);
     stamper_->start();
   }
+  if (flying()) {
+    start_flight();
+    return;
+  }
   ChildOptions daemon_opts;
   daemon_opts.stdout_file = cfg_.tmpdir + "/lfcd.log";
   lfcd_ = std::make_unique<Child>(std::vector<std::string>{cfg_.lfcd, "--config", cfg_.lfcd_config, "--can-backend",
@@ -128,14 +135,95 @@ DaemonStage::~DaemonStage() {
   if (stamper_) stamper_->stop();
 }
 
+bool DaemonStage::wait_log(const std::string& needle, int timeout_ms, std::size_t seen) {
+  for (int waited = 0; waited <= timeout_ms; waited += 100) {
+    if (lines_with(cfg_.tmpdir + "/lfcd.log", needle) > seen) return true;
+    if (lfcd_->wait_for(0) || (sim_ && sim_->wait_for(0))) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+void DaemonStage::start_flight() {
+  flight_ = write_flight_configs({cfg_.lfcd_config, cfg_.vehicle_config, cfg_.tmpdir, cfg_.mission_s});
+  const auto fail = [this](const std::string& why) {
+    std::string sim_tail;
+    std::ifstream f(cfg_.tmpdir + "/sim.log");
+    for (std::string line; std::getline(f, line);) sim_tail = line;
+    throw std::runtime_error("stage B flying: " + why + "\nlfcd's log:\n" + log_tail() + "lfc-sim's last line: " + sim_tail);
+  };
+  // One session for the whole flight, started first: a participant's start is the slow part.
+  session_ = std::make_unique<CommandSession>(cfg_.topic_tool, flight_, cfg_.tmpdir);
+  // The vehicle never waits for the companion computer: as in the SIL flights (sil-flight.sh) it
+  // runs above lfcd's SCHED_FIFO threads when this process may give it that priority.
+  std::vector<std::string> sim_argv;
+  if (::geteuid() == 0) sim_argv = {"chrt", "-f", "40"};
+  sim_argv.insert(sim_argv.end(), {cfg_.vehicle, "--config", flight_.sim_yaml, "--out", cfg_.tmpdir + "/sim",
+                                   "--mocap-stamps", cfg_.tmpdir + "/sim_stamps.txt"});
+  ChildOptions sim_opts;
+  sim_opts.stdin_pipe = true;  // its fault commands: none are sent
+  sim_opts.stdout_file = cfg_.tmpdir + "/sim.log";
+  sim_opts.stderr_to_file = true;
+  sim_ = std::make_unique<Child>(sim_argv, sim_opts);
+  ChildOptions daemon_opts;
+  daemon_opts.stdout_file = cfg_.tmpdir + "/lfcd.log";
+  daemon_opts.stderr_to_file = true;
+  lfcd_ = std::make_unique<Child>(std::vector<std::string>{cfg_.lfcd, "--config", flight_.lfcd_yaml, "--can-backend",
+                                                           "socketcan", "--stage-stamps", cfg_.tmpdir + "/lfcd_stages.txt"},
+                                  daemon_opts);
+  for (const char* link : {"mocap receiving", "CAN: flight controller online", "CAN: ESCs online"}) {
+    if (!wait_log(link, 60000)) fail(std::string("lfcd did not log '") + link + "' within 60 s");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the mocap rate's window (arming needs it)
+  // As an operator does: retry while lfcd refuses for a reason that settles, for up to 60 s.
+  std::string reply;
+  bool armed = false, airborne = false;
+  for (int attempt = 0; attempt < 30 && !airborne; ++attempt) {
+    if (!armed) armed = session_->command("arm", 15000, reply);
+    if (armed) airborne = session_->command("takeoff", 15000, reply);
+    if (armed && !airborne && !line_with(cfg_.tmpdir + "/lfcd.log", "transition ARMED -> DISARMED").empty()) armed = false;
+    if (!airborne) std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  }
+  if (!airborne) fail("no takeoff within 30 attempts (last: " + reply + ")");
+  if (!wait_log("transition TAKEOFF -> HOLD", 60000)) fail("no HOLD within 60 s of the takeoff");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the hover settles
+  if (!session_->command("start_trajectory --trajectory " + flight_.mission, 15000, reply)) {
+    fail("start_trajectory refused: " + reply);
+  }
+  if (!wait_log("-> MISSION", 10000)) fail("no MISSION within 10 s of start_trajectory");
+  flight_note_ = "flying: armed, MISSION '" + flight_.mission + "' (mission_duration_s " +
+                 std::to_string(static_cast<long long>(std::ceil(cfg_.mission_s))) + ") on lfc-sim (" +
+                 can::parse_bus_name(cfg_.can_interface).describe() + ")";
+}
+
+void DaemonStage::land(Results& r) {
+  std::string reply;
+  const std::size_t disarms = lines_with(cfg_.tmpdir + "/lfcd.log", "-> DISARMED");  // a refused arm's among them
+  const bool accepted = session_->command("land", 15000, reply);
+  const bool disarmed = accepted && wait_log("-> DISARMED", 120000, disarms);
+  r.daemon_armed = true;
+  r.daemon_landed = disarmed;
+  flight_note_ += disarmed ? "; landed and disarmed" : accepted ? "; land accepted, no DISARMED within 120 s" : "; land refused: " + reply;
+  if (!left_mission_.empty()) flight_note_ += "; left MISSION during the run (" + left_mission_ + "): later slices not counted";
+}
+
 void DaemonStage::run_slice(std::int64_t slice_ms) {
+  if (flying() && left_mission_.empty()) {
+    left_mission_ = line_with(cfg_.tmpdir + "/lfcd.log", "transition MISSION -> ");
+    if (!left_mission_.empty()) std::fprintf(stderr, "lfc-bench: stage B: lfcd left MISSION: %s\n", left_mission_.c_str());
+  }
+  if (!left_mission_.empty()) {  // the rest would not measure the mission's chain
+    std::this_thread::sleep_for(std::chrono::milliseconds(slice_ms));
+    return;
+  }
   const auto cpu0 = process_cpu_s(lfcd_->pid());
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t window_start = lfc::realtime_now_ns();
   if (stamper_) stamper_->set_recording(true);
-  publisher_->send("r");
+  if (publisher_) publisher_->send("r");
   std::this_thread::sleep_for(std::chrono::milliseconds(slice_ms));
-  publisher_->send("p");
+  if (publisher_) publisher_->send("p");
+  send_windows_.emplace_back(window_start, lfc::realtime_now_ns());
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   if (stamper_) stamper_->set_recording(false);
   windows_.emplace_back(window_start, lfc::realtime_now_ns());
@@ -160,9 +248,13 @@ void DaemonStage::finish(Results& r) {
     r.daemon_rss_mib = mem->rss;
     r.daemon_peak_rss_mib = mem->peak_rss;
   }
-  publisher_->send("q");
-  if (!publisher_->wait_for(5000)) (void)publisher_->stop(SIGTERM, 2000);
+  if (flying()) land(r);
+  if (publisher_) {
+    publisher_->send("q");
+    if (!publisher_->wait_for(5000)) (void)publisher_->stop(SIGTERM, 2000);
+  }
   const int st = lfcd_->stop(SIGTERM, 10000);
+  if (sim_) (void)sim_->stop(SIGTERM, 10000);  // writes its send stamps at exit
   if (stamper_) stamper_->stop();
   r.daemon_ran = true;
   if (wall_s_ > 0.0) r.daemon_cpu_percent = 100.0 * cpu_s_ / wall_s_;
@@ -176,8 +268,19 @@ void DaemonStage::finish(Results& r) {
   }
   constexpr std::int64_t kLimitUs = 200'000;
   UsHistogram e2e(kLimitUs);
-  const auto sends = read_send_stamps(cfg_.tmpdir + "/mocap_publisher.out");
-  const StageFile stages = read_stage_file(cfg_.tmpdir + "/lfcd_stages.txt");
+  // Only what was sent inside a stage-B slice counts (flying, lfc-sim sends all the time).
+  const auto in_slice = [this](std::int64_t t) {
+    for (const auto& [from, to] : send_windows_) {
+      if (t >= from && t <= to) return true;
+    }
+    return false;
+  };
+  std::vector<std::int64_t> sends;
+  for (const std::int64_t t : read_send_stamps(cfg_.tmpdir + (flying() ? "/sim_stamps.txt" : "/mocap_publisher.out"))) {
+    if (in_slice(t)) sends.push_back(t);
+  }
+  StageFile stages = read_stage_file(cfg_.tmpdir + "/lfcd_stages.txt");
+  std::erase_if(stages.records, [&in_slice](const StageRecord& rec) { return !in_slice(rec.sent_realtime_ns); });
   // The CAN receive stamps: the benchmark's socket, or the memory bus's far end inside lfcd
   // (kept to the recording windows, as the socket's are).
   std::vector<std::int64_t> receives;
@@ -201,6 +304,7 @@ void DaemonStage::finish(Results& r) {
   r.e2e = e2e.summary();
   std::uint64_t no_receive = 0;
   r.e2e_stages = stage_breakdown(stages.records, receives, kLimitUs, no_receive);
+  r.chain = chain_summary(stages.records, kLimitUs);
   r.can_backend = to_string(cfg_.backend);
   r.can_backend_note =
       cfg_.backend == CanBackend::socketcan
@@ -213,7 +317,9 @@ void DaemonStage::finish(Results& r) {
                 " has no CAN or --can-backend memory): DDS and thread stages on the host scheduler, CAN receive = "
                 "the bus's receive stamp (at enqueue, as the kernel's on vcan), no wire time; not the judged CAN "
                 "path (vcan is)";
-  r.daemon_note = "lfcd " + describe_status(st) + " after SIGTERM, disarmed (one stop transfer per sample); " +
+  r.daemon_note = "lfcd " + describe_status(st) + " after SIGTERM, " +
+                  (flying() ? flight_note_ + " (one AttitudeSetpoint per pose); "
+                            : std::string("disarmed (one stop transfer per sample); ")) +
                   std::to_string(sends.size()) + " mocap samples, " + std::to_string(frames) + " CAN frames, " +
                   std::to_string(unmatched) + " samples without a command before the next; " +
                   std::to_string(stages.records.size()) + " stage records (" + std::to_string(stages.dropped_records) +

@@ -15,12 +15,18 @@
 // the position loop, attitude mode), so the first command transfer completed after send i and
 // before send i+1 is sample i's command: e2e_i = rx - send_i (stages.hpp; a sample without one
 // counts as unmatched). The per-stage breakdown comes from lfcd's records (stages.hpp).
+// Flying (DaemonStageConfig::vehicle, lfc-bench --vehicle; flight.hpp): lfc-sim is the vehicle on
+// lfcd's bus and the mocap system; lfcd is armed and in MISSION for the whole run, answering each
+// pose with an AttitudeSetpoint, and the send stamps are lfc-sim's (--mocap-stamps). The vehicle
+// flies between the slices too (a mission cannot pause): only the sends, records and CAN stamps
+// inside the stage-B slices are counted, and the other stages run beside a flying lfcd.
 // Limits: a response slower than the mocap period is attributed to the next sample in the e2e
 // pairing (the tail is underestimated; `unmatched` says how often; the stage records are exact).
 //
 // Threading: CanStamper owns one receiving thread; stamps are read after stop().
 
 #include "us_histogram.hpp"
+#include "flight.hpp"
 #include "process.hpp"
 #include "report.hpp"
 #include "stages.hpp"
@@ -90,13 +96,20 @@ struct DaemonStageConfig {
   std::string mocap_topic;    // lfcd's dds.mocap.topic
   int domain = 0;             // lfcd's dds.domain_id
   std::string enclave;        // the mocap publisher's DDS Security enclave ("" = none)
+  // Flying (not memory): lfc-sim binary ("" = lfcd disarmed, fed by the benchmark's publisher),
+  // its base config, the lfc-topic binary that commands the flight, lfcd's mission_duration_s.
+  std::string vehicle;
+  std::string vehicle_config;
+  std::string topic_tool;
+  double mission_s = 0.0;
 };
 
 /// lfcd, its mocap publisher and the CAN receiver for the run. Not RT-safe; orchestrator only.
 class DaemonStage {
  public:
   /// Opens the CAN bus (socketcan, udp_multicast), starts lfcd with --can-backend and --stage-stamps and the
-  /// publisher (paused) and waits for lfcd to come up
+  /// publisher (paused) and waits for lfcd to come up; flying, starts lfc-sim and the command
+  /// session instead of the publisher and flies lfcd into MISSION
   /// (throws std::runtime_error with the tail of lfcd's log when it does not).
   explicit DaemonStage(const DaemonStageConfig& cfg);
   DaemonStage(const DaemonStage&) = delete;
@@ -112,7 +125,19 @@ class DaemonStage {
 
  private:
   [[nodiscard]] std::string log_tail() const;
+  [[nodiscard]] bool flying() const noexcept { return !cfg_.vehicle.empty(); }
+  void start_flight();
+  /// Waits up to timeout_ms until lfcd's log has more than `seen` lines containing `needle`,
+  /// while lfcd (and lfc-sim) run; true when it came.
+  bool wait_log(const std::string& needle, int timeout_ms, std::size_t seen = 0);
+  void land(Results& r);
   DaemonStageConfig cfg_;
+  FlightConfigs flight_;
+  std::unique_ptr<CommandSession> session_;
+  std::unique_ptr<Child> sim_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> send_windows_;  // [start, end of sending] per slice
+  std::string flight_note_;     // how the flight went (flying only)
+  std::string left_mission_;    // lfcd's transition out of MISSION, if one came during the run
   std::unique_ptr<CanStamper> stamper_;  // socketcan and udp_multicast
   std::vector<std::pair<std::int64_t, std::int64_t>> windows_;  // recording windows, CLOCK_REALTIME
   std::unique_ptr<Child> lfcd_;

@@ -1,5 +1,6 @@
 // lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE] [--domain D]
-//           [--can-period-us U] [--daemon PATH [--daemon-config FILE] [--can-backend B]]
+//           [--can-period-us U] [--daemon PATH [--daemon-config FILE] [--can-backend B]
+//                                [--vehicle LFC_SIM [--vehicle-config FILE]]]
 // The latency benchmark's composition root (docs/benchmarks.md): measures, interleaved in slices
 // of one run so every stage sees the same machine,
 //   A  the bare DDS hop: a publisher process (`lfc-bench publish`, this binary) -> a WaitSet
@@ -10,6 +11,8 @@
 //      lfcd's four RT threads, the CAN frame seen by a raw socket on lfcd's interface (or, on a
 //      kernel without CAN, by the far end of lfcd's in-memory bus), with lfcd's per-stage
 //      stamps; plus lfcd's CPU time, resident memory and RT-loop allocation count (e2e.hpp);
+//      with --vehicle, lfcd flies: armed, in MISSION on lfc-sim, which answers as flight
+//      controller and ESCs on lfcd's bus and is the mocap system (flight.hpp);
 // and reports p50/p99/p99.9/max, the ratios and the goals (information only: the exit
 // status is 0 whatever the figures, 2 for a bad command line or config, 1 when a stage cannot
 // run at all).
@@ -59,7 +62,8 @@ struct UsageError : std::runtime_error {
 const char* const kUsage =
     "usage: lfc-bench [--duration-s N] [--slice-ms M] [--load] [--json FILE] [--config FILE]\n"
     "                 [--domain D] [--can-period-us U]\n"
-    "                 [--daemon PATH [--daemon-config FILE] [--can-backend auto|socketcan|memory]]\n"
+    "                 [--daemon PATH [--daemon-config FILE] [--can-backend auto|socketcan|memory]\n"
+    "                                [--vehicle LFC_SIM [--vehicle-config FILE]]]\n"
     "  --duration-s N     total run, split into rounds of slices (DDS hop, [lfcd,] lfc\n"
     "                     loops, cyclictest); at least 3; default: 6000 samples of each\n"
     "                     100 Hz stage (180 s, 240 s with --daemon)\n"
@@ -75,7 +79,13 @@ const char* const kUsage =
     "  --can-backend B    stage B's CAN: socketcan (lfcd's can.interface: vcan0, can0, or a DroneCAN\n"
     "                     UDP multicast bus mcast:B), memory (lfcd's in-memory bus: DDS and thread\n"
     "                     stages on this host's scheduler, no real CAN), auto (default: memory when\n"
-    "                     the interface is SocketCAN and the kernel has none)\n";
+    "                     the interface is SocketCAN and the kernel has none)\n"
+    "  --vehicle LFC_SIM  stage B flies: lfc-sim (this path; lfc-topic beside it commands the\n"
+    "                     flight) is the vehicle on lfcd's bus and the mocap; lfcd armed, in MISSION\n"
+    "                     for the whole run, landed at the end. Needs a bus both join: vcan0 where\n"
+    "                     the kernel has CAN, or can.interface mcast:B\n"
+    "  --vehicle-config F lfc-sim's configuration (default config/sim.yaml; its dds section and bus\n"
+    "                     are replaced by lfcd's, its mocap latency set to 0)\n";
 
 struct Options {
   std::optional<double> duration_s;  // default: kSamplesWanted samples of each 100 Hz stage
@@ -89,6 +99,9 @@ struct Options {
   std::string daemon_config;
   std::string can_backend = "auto";
   bool can_backend_given = false;
+  std::string vehicle;  // lfc-sim: stage B flies
+  std::string vehicle_config = "config/sim.yaml";
+  bool vehicle_config_given = false;
 };
 
 double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
@@ -143,6 +156,8 @@ CommandLine parse_command_line(int argc, char** argv) {
   app.add_option("--daemon-config", o.daemon_config);
   CLI::Option* backend_opt = app.add_option("--can-backend", o.can_backend);
   CLI::Option* period_opt = app.add_option("--can-period-us", can_period);
+  app.add_option("--vehicle", o.vehicle);
+  CLI::Option* vehicle_config_opt = app.add_option("--vehicle-config", o.vehicle_config);
   std::string pub_domain, pub_rate, pub_log_stamps;
   CLI::App* publish = app.add_subcommand("publish", "the DDS hop's publisher process");
   publish->set_help_flag();  // every argument of publish takes a value
@@ -177,6 +192,13 @@ CommandLine parse_command_line(int argc, char** argv) {
   if (period_opt->count() > 0) o.can_period_us = static_cast<std::int64_t>(parse_number("--can-period-us", can_period, 100, 100000));
   if (!o.daemon_config.empty() && o.daemon.empty()) throw UsageError("--daemon-config needs --daemon");
   if (o.can_backend_given && o.daemon.empty()) throw UsageError("--can-backend needs --daemon");
+  o.vehicle_config_given = vehicle_config_opt->count() > 0;
+  if (o.vehicle_config_given && o.vehicle.empty()) throw UsageError("--vehicle-config needs --vehicle");
+  if (!o.vehicle.empty() && o.daemon.empty()) throw UsageError("--vehicle needs --daemon");
+  if (!o.vehicle.empty() && o.can_backend == "memory") {
+    throw UsageError("--vehicle with --can-backend memory: lfcd's in-memory bus has no far end a vehicle can join "
+                     "(use vcan0, or can.interface mcast:B)");
+  }
   if (o.daemon_config.empty()) o.daemon_config = o.config_file;
   return line;
 }
@@ -299,13 +321,35 @@ int run(const Options& opt) {
                  : backend == CanBackend::memory        ? " (auto: this kernel has no SocketCAN)"
                  : backend == CanBackend::udp_multicast ? " (auto: lfcd's can.interface is a UDP multicast bus)"
                                                         : " (auto: the kernel has SocketCAN)");
+    DaemonStageConfig dc;
+    dc.lfcd = opt.daemon;
+    dc.lfcd_config = opt.daemon_config;
+    dc.self_exe = self_exe();
+    dc.tmpdir = tmpdir;
+    dc.backend = backend;
+    dc.can_interface = lfcd.can_bus.interface;
+    dc.mcast = lfcd.can_bus.mcast;
+    dc.qos_file = lfcd.dds.qos_file;
+    dc.mocap_topic = lfcd.dds.topics.mocap_pose;
+    dc.domain = lfcd.dds.domain_id;
+    dc.enclave = lfcd.dds.mocap_open ? std::string() : setup.dds.enclave;  // mocap open: a driver outside the keystore
+    if (!opt.vehicle.empty()) {
+      if (backend == CanBackend::memory) {
+        throw std::runtime_error("--vehicle: lfcd's can.interface " + lfcd.can_bus.interface +
+                                 " is SocketCAN and this kernel has none: fly on can.interface mcast:B in "
+                                 "--daemon-config, or inside scripts/vcan-run");
+      }
+      dc.vehicle = opt.vehicle;
+      dc.vehicle_config = opt.vehicle_config;
+      dc.topic_tool = (std::filesystem::path(opt.vehicle).parent_path() / "lfc-topic").string();
+      if (::access(dc.topic_tool.c_str(), X_OK) != 0) {
+        throw std::runtime_error("--vehicle " + opt.vehicle + ": no lfc-topic beside it (" + dc.topic_tool +
+                                 "), which commands the flight");
+      }
+      dc.mission_s = res.duration_s + 60.0;  // the whole run in MISSION, with room to spare
+    }
     try {
-      daemon = std::make_unique<DaemonStage>(DaemonStageConfig{opt.daemon, opt.daemon_config, self_exe(), tmpdir,
-                                                               backend, lfcd.can_bus.interface, lfcd.can_bus.mcast,
-                                                               lfcd.dds.qos_file,
-                                                               lfcd.dds.topics.mocap_pose, lfcd.dds.domain_id,
-                                                               // lfcd's mocap open: a driver outside the keystore
-                                                               lfcd.dds.mocap_open ? std::string() : setup.dds.enclave});
+      daemon = std::make_unique<DaemonStage>(dc);
     } catch (const can::CanError& e) {
       if (backend == CanBackend::udp_multicast) throw std::runtime_error(std::string("stage B: ") + e.what());
       throw std::runtime_error(std::string("stage B with --can-backend socketcan needs SocketCAN: ") + e.what() +

@@ -42,6 +42,7 @@ Child::Child(const std::vector<std::string>& argv, const ChildOptions& options) 
     if (!options.stdout_file.empty()) {
       const int fd = ::open(options.stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) ::dup2(fd, STDOUT_FILENO);
+      if (fd >= 0 && options.stderr_to_file) ::dup2(fd, STDERR_FILENO);
     }
     if (options.quiet_stderr) {
       const int fd = ::open("/dev/null", O_WRONLY);

@@ -18,6 +18,7 @@ struct ChildOptions {
   bool stdin_pipe = false;       // parent writes to the child's stdin with send()
   std::string stdout_file;       // empty: inherit the parent's stdout
   bool quiet_stderr = false;     // stderr to /dev/null
+  bool stderr_to_file = false;   // stderr into stdout_file too (a program that logs to stderr)
 };
 
 class Child {

@@ -71,16 +71,24 @@ void evaluate_goals(Results& r) {
     return *v <= limit;
   };
   const auto e2e = e2e_ratio(r);
-  r.goals.push_back({"e2e_p99_over_dds_p99", "<= 1.25", e2e, le(e2e, 1.25)});
+  const double e2e_limit = r.load ? 1.25 : 1.10;
+  r.goals.push_back({"e2e_p99_over_dds_p99", r.load ? "<= 1.25" : "<= 1.10", e2e, le(e2e, e2e_limit)});
   for (const LoopResult& l : r.loops) {
     const auto v = loop_ratio(l);
     r.goals.push_back({"wakeup_p99_over_cyclictest_p99." + l.name, "<= 1.1", v, le(v, 1.1)});
   }
-  r.goals.push_back({"daemon_cpu_percent_of_one_core", "<= 5", r.daemon_cpu_percent, le(r.daemon_cpu_percent, 5.0)});
-  r.goals.push_back({"daemon_rss_mib", "<= 50", r.daemon_rss_mib, le(r.daemon_rss_mib, 50.0)});
+  r.goals.push_back({"daemon_cpu_percent_of_one_core", "<= 3", r.daemon_cpu_percent, le(r.daemon_cpu_percent, 3.0)});
+  r.goals.push_back({"daemon_rss_mib", "<= 40", r.daemon_rss_mib, le(r.daemon_rss_mib, 40.0)});
   std::optional<double> violations;
   if (r.daemon_alloc_violations) violations = static_cast<double>(*r.daemon_alloc_violations);
   r.goals.push_back({"daemon_rt_alloc_violations", "== 0", violations, le(violations, 0.0)});
+  std::optional<double> chain_p50, chain_p99;
+  if (r.chain && r.chain->count > 0) {
+    chain_p50 = r.chain->p50_us;
+    chain_p99 = r.chain->p99_us;
+  }
+  r.goals.push_back({"chain_dds_receive_to_can_write_p50_us", "<= 30", chain_p50, le(chain_p50, 30.0)});
+  r.goals.push_back({"chain_dds_receive_to_can_write_p99_us", "<= 100", chain_p99, le(chain_p99, 100.0)});
 }
 
 std::string format_table(const Results& r) {
@@ -96,6 +104,7 @@ std::string format_table(const Results& r) {
   if (r.e2e) {
     o << row("e2e (publish -> CAN receive)", *r.e2e);
     for (const auto& [name, p] : r.e2e_stages) o << row("  " + name, p);
+    if (r.chain) o << row("chain in lfcd (DDS receive -> CAN write)", *r.chain);
   } else {
     o << "e2e                                           not run: " << r.daemon_note << "\n";
   }
@@ -134,7 +143,8 @@ std::string format_json(const Results& r) {
   for (const auto& [name, p] : r.e2e_stages) e2e_stages[name] = json_percentiles(p);
   doc["stages"] = {{"dds_hop", json_percentiles(r.dds_hop)},
                    {"e2e", r.e2e ? json_percentiles(*r.e2e) : Json(nullptr)},
-                   {"e2e_stages", std::move(e2e_stages)}};
+                   {"e2e_stages", std::move(e2e_stages)},
+                   {"chain_dds_receive_to_can_write", r.chain ? json_percentiles(*r.chain) : Json(nullptr)}};
   doc["dds_received"] = r.dds_received;
   Json loops = Json::array();
   Json loop_ratios = Json::object();
@@ -152,6 +162,8 @@ std::string format_json(const Results& r) {
   doc["loops"] = std::move(loops);
   doc["ratios"] = {{"e2e_p99_over_dds_p99", opt(e2e_ratio(r))}, {"wakeup_p99_over_cyclictest_p99", std::move(loop_ratios)}};
   doc["daemon"] = {{"ran", r.daemon_ran},
+                   {"armed", r.daemon_armed},
+                   {"landed", r.daemon_landed},
                    {"note", r.daemon_note},
                    {"cpu_percent_of_one_core", opt(r.daemon_cpu_percent)},
                    {"rss_mib", opt(r.daemon_rss_mib)},

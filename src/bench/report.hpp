@@ -5,10 +5,12 @@
 //   { "tool", "machine": {cpus, kernel, load, duration_s, slice_ms, rounds, slices_per_round,
 //                  can_backend ("socketcan" | "udp_multicast" | "memory" | "none"), can_backend_note},
 //     "stages": { "dds_hop": P, "e2e": P, "e2e_stages": {name: P, ...} (stages.hpp's
-//                 kStageNames when stage B ran, {} otherwise) },
+//                 kStageNames when stage B ran, {} otherwise),
+//                 "chain_dds_receive_to_can_write": P (stage B) },
 //     "loops": [ {name, priority, interval_us, "wakeup": P, "cyclictest": P, "ratio_p99"} ],
 //     "ratios": { "e2e_p99_over_dds_p99", "wakeup_p99_over_cyclictest_p99": {loop: r} },
-//     "daemon": { ran, note, cpu_percent_of_one_core, rss_mib, peak_rss_mib, alloc_violations },
+//     "daemon": { ran, armed (flying: lfcd in MISSION on lfc-sim), landed, note,
+//                 cpu_percent_of_one_core, rss_mib, peak_rss_mib, alloc_violations },
 //     "bench_rt_alloc_violations",
 //     "goals": [ {name, limit, value, pass} ] }
 // where P = {count, overflows, p50_us, p99_us, p999_us, max_us, mean_us} (null when not run).
@@ -55,8 +57,11 @@ struct Results {
   std::uint64_t dds_received = 0;
   std::optional<Percentiles> e2e;
   std::vector<std::pair<std::string, Percentiles>> e2e_stages;
+  std::optional<Percentiles> chain;  // DDS receive -> CAN write inside lfcd (stage B)
   std::vector<LoopResult> loops;
   bool daemon_ran = false;
+  bool daemon_armed = false;   // stage B flew: lfcd armed, in MISSION
+  bool daemon_landed = false;  // ... and landed and disarmed at the end
   std::string daemon_note;
   std::optional<double> daemon_cpu_percent;
   std::optional<double> daemon_rss_mib;
@@ -70,7 +75,9 @@ struct Results {
 std::optional<double> loop_ratio(const LoopResult& l);
 /// e2e_p99 / dds_p99, nullopt when either is missing.
 std::optional<double> e2e_ratio(const Results& r);
-/// Fills r.goals from the figures (the issue's goals).
+/// Fills r.goals from the figures (issue 16's goals: e2e p99 / DDS p99 <= 1.10 quiet, <= 1.25
+/// with --load; wake-up p99 <= 1.1 x cyclictest's; lfcd <= 3 % of a core, VmRSS <= 40 MiB, no RT
+/// allocation; chain p50 <= 30 us, p99 <= 100 us).
 void evaluate_goals(Results& r);
 /// The human-readable table.
 std::string format_table(const Results& r);

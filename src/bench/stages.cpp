@@ -100,4 +100,10 @@ std::vector<std::pair<std::string, Percentiles>> stage_breakdown(const std::vect
   return out;
 }
 
+Percentiles chain_summary(const std::vector<StageRecord>& records, std::int64_t limit_us) {
+  UsHistogram h(limit_us);
+  for (const StageRecord& r : records) h.add_ns(r.can_write_ns - r.dds_receive_ns);
+  return h.summary();
+}
+
 }  // namespace lfc::bench

@@ -79,4 +79,9 @@ std::vector<std::pair<std::string, Percentiles>> stage_breakdown(const std::vect
                                                                  const std::vector<std::int64_t>& receives,
                                                                  std::int64_t limit_us, std::uint64_t& no_receive);
 
+/// lfcd's own chain per record, DDS receive -> the command's last frame written (CLOCK_MONOTONIC
+/// both): the time the four RT threads and their hand-overs take, measured as one interval
+/// rather than as a sum of the stages' percentiles.
+Percentiles chain_summary(const std::vector<StageRecord>& records, std::int64_t limit_us);
+
 }  // namespace lfc::bench

@@ -52,6 +52,7 @@ DaemonConfig DaemonConfig::from_section(const Section& root) {
   if (c.output_mode == OutputMode::kMotors && c.can_thread.period_ns > 2'500'000) {
     throw threads.section("can_interface").error("period_us", "motors mode runs the attitude loop here: at most 2500 us (400 Hz)");
   }
+  c.others_cpus = rt::cpus_from_section(threads, "others_cpus");
   threads.finish();
 
   const Section flight_section = root.has("flight") ? root.section("flight") : Section::load_string("{}", root.file());

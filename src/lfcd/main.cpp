@@ -160,6 +160,20 @@ int run(int argc, char** argv) {
     spdlog::warn("can.backend memory: CAN frames go to an in-process listener, not to a vehicle "
                  "(benchmark mode, docs/benchmarks.md)");
   }
+  // threads.others_cpus, before any other thread exists: the library threads inherit it; an RT
+  // thread of cpus [] gets back every CPU the process had (docs/runtime.md, "Placement").
+  if (!cfg.others_cpus.empty()) {
+    const std::vector<int> every = rt::confine_library_threads(cfg.others_cpus);
+    for (rt::ThreadConfig* t : {&cfg.mocap_thread, &cfg.reference_thread, &cfg.position_thread, &cfg.can_thread}) {
+      if (!every.empty() && t->cpus.empty()) t->cpus = every;
+    }
+    std::string list;
+    for (const int c : cfg.others_cpus) {
+      if (!list.empty()) list += ',';
+      list += std::to_string(c);  // appended: GCC 12 -O3's false -Wrestrict on "," + string (bug 105329)
+    }
+    if (!every.empty()) spdlog::info("threads.others_cpus: the library threads run on CPUs {}", list);
+  }
 
   // Signals are taken synchronously by the supervisor (this thread); every thread inherits the mask.
   sigset_t signals;

@@ -194,18 +194,45 @@ MonitorConfig ThreadConfig::monitor_config() const {
   return m;
 }
 
+std::vector<int> cpus_from_section(const config::Section& s, const std::string& key) {
+  std::vector<int> cpus;
+  if (!s.has(key)) return cpus;
+  for (const double cpu : s.number_list(key, 0, config::Range{0, CPU_SETSIZE - 1})) {
+    if (cpu != std::floor(cpu)) throw s.error(key, "CPU numbers must be integers");
+    cpus.push_back(static_cast<int>(cpu));
+  }
+  return cpus;
+}
+
+std::vector<int> confine_library_threads(const std::vector<int>& cpus) {
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  std::vector<int> every;
+  if (::sched_getaffinity(0, sizeof before, &before) == 0) {
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(static_cast<std::size_t>(c), &before)) every.push_back(c);
+    }
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (const int c : cpus) CPU_SET(static_cast<std::size_t>(c), &set);
+  if (every.empty() || ::sched_setaffinity(0, sizeof set, &set) != 0) {
+    const int err = every.empty() ? EINVAL : errno;
+    warn_once(&RtPrivilegeReport::affinity_failed,
+              "rt: CPU affinity {" + cpu_list(cpus) + "} for the library threads rejected (" + std::strerror(err) +
+                  "): those CPUs are not online or not in this process's cpuset; they run on any CPU.");
+    return {};
+  }
+  return every;
+}
+
 ThreadConfig ThreadConfig::from_section(const config::Section& s) {
   using config::Range;
   ThreadConfig c;
   c.name = s.text("name");
   if (c.name.empty() || c.name.size() > 15)
     throw s.error("name", "'" + c.name + "' must be 1 to 15 characters (the kernel's thread-name limit)");
-  if (s.has("cpus")) {
-    for (const double cpu : s.number_list("cpus", 0, Range{0, CPU_SETSIZE - 1})) {
-      if (cpu != std::floor(cpu)) throw s.error("cpus", "CPU numbers must be integers");
-      c.cpus.push_back(static_cast<int>(cpu));
-    }
-  }
+  c.cpus = cpus_from_section(s, "cpus");
   c.mode = s.choice("mode", "periodic", {"periodic", "event"}) == "event" ? RunMode::kEvent : RunMode::kPeriodic;
   c.lock_memory = s.boolean("lock_memory", true);
   config::read_numbers(s, c, integer_keys());

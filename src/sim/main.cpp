@@ -1,5 +1,5 @@
-// lfc-sim --config config/sim.yaml [--out DIR] [--obstacles array|bodies|both]: the simulated
-// vehicle and mocap system.
+// lfc-sim --config config/sim.yaml [--out DIR] [--obstacles array|bodies|both] [--mocap-stamps FILE]:
+// the simulated vehicle and mocap system.
 //
 // Composition root of the simulator process: the plant (VehicleSim) in real time, its DroneCAN
 // nodes on can.interface (SimBus: SocketCAN vcan0, or the DroneCAN UDP multicast bus mcast:B), the
@@ -9,7 +9,9 @@
 // dds.obstacles.source, or --obstacles), fault injection from the config and from stdin (one
 // command per line, see sim/config.hpp; `obstacles_start` starts the obstacles' motion when
 // obstacles_clock is command), and the truth: DIR/sim_trajectory.csv and DIR/sim_summary.json
-// (pretty JSON) written as it runs / at exit.
+// (pretty JSON) written as it runs / at exit. --mocap-stamps FILE: at exit, one line "s NS" per
+// vehicle pose published (its header stamp, CLOCK_REALTIME), as lfc-bench's own publisher writes
+// them: lfc-bench's flying stage B pairs them with lfcd's CAN commands.
 //
 // It runs at SCHED_OTHER on purpose: on a one-CPU machine the daemon's RT threads must win.
 // Exit: SIGINT/SIGTERM (status 0), bad config (2), start-up failure (1).
@@ -148,23 +150,29 @@ lfc::Obstacle obstacle_of(const lfc::guidance::ObstacleState& o, std::uint32_t i
   return d;
 }
 
-constexpr const char* kUsage = "usage: lfc-sim [--config FILE] [--out DIR] [--obstacles array|bodies|both]";
+constexpr const char* kUsage =
+    "usage: lfc-sim [--config FILE] [--out DIR] [--obstacles array|bodies|both] [--mocap-stamps FILE]";
 
 int run(int argc, char** argv) {
   std::string config_path = "config/sim.yaml";
   std::string out_dir = "sim-out";
   std::string obstacles_text;
+  std::string stamps_path;
   CLI::App app("the simulated vehicle and mocap system", "lfc-sim");
   lfc::cli::configure(app);
   app.add_option("--config", config_path);
   app.add_option("--out", out_dir);
   CLI::Option* obstacles_opt = app.add_option("--obstacles", obstacles_text);
+  app.add_option("--mocap-stamps", stamps_path);
   const lfc::cli::Parsed parsed = lfc::cli::parse(app, argc, argv);
   if (parsed.version) return 0;
   if (parsed.help) {
     std::printf("usage: lfc-sim [--config config/sim.yaml] [--out DIR] [--obstacles array|bodies|both]\n"
+                "               [--mocap-stamps FILE]\n"
                 "  --obstacles  what carries the scenario's obstacles (overrides dds.obstacles.source): the\n"
                 "               ObstacleArray, the mocap bodies of dds.obstacles.bodies, or both\n"
+                "  --mocap-stamps FILE  at exit: \"s NS\" per vehicle pose published (header stamp,\n"
+                "               CLOCK_REALTIME ns), for lfc-bench --vehicle\n"
                 "stdin commands: mocap_dropout [s] | mocap_latency <ms> [s] | mocap_nan [s] | mocap_jump <m> [s]\n"
                 "                silent_node <id> [s] | failed_esc <index> [s] | ahrs_pause [s]\n"
                 "                mocap_rate <hz> [s] | mocap_jitter <ms> [s] | esc_errors <index> [s] | clear\n"
@@ -203,6 +211,17 @@ int run(int argc, char** argv) {
   const bool publish_array = obstacle_out.reads_array();    // the schema is lfcd's: what it reads, we write
   const bool publish_bodies = obstacle_out.reads_bodies();
   std::filesystem::create_directories(out_dir);
+  // Opened now, so a bad path is refused before the vehicle exists; written at exit.
+  std::ofstream stamps_file;
+  std::vector<std::int64_t> pose_stamps;
+  if (!stamps_path.empty()) {
+    stamps_file.open(stamps_path);
+    if (!stamps_file) {
+      std::fprintf(stderr, "lfc-sim: --mocap-stamps %s: cannot open for writing\n", stamps_path.c_str());
+      return 2;
+    }
+    pose_stamps.reserve(std::size_t{1} << 20);  // 2.9 h at 100 Hz; beyond that the rest is not logged
+  }
 
   lfc::sim::VehicleSimConfig vc;
   vc.vehicle = cfg.scenario.vehicle;
@@ -461,6 +480,7 @@ int run(int argc, char** argv) {
       lfc::dds::to_msg(p.pos_W_m, p.q_WB, p.capture_realtime_ns, cfg.dds.world_frame_id, pose_msg);
       pose_writer.write(pose_msg);
       ++published;
+      if (stamps_file.is_open() && pose_stamps.size() < pose_stamps.capacity()) pose_stamps.push_back(p.capture_realtime_ns);
       pending.pop_front();
     }
     while (!pending_bodies.empty() && pending_bodies.front().publish_ns <= now_ns) {
@@ -495,6 +515,8 @@ int run(int argc, char** argv) {
   }
 
   traj.flush();
+  for (const std::int64_t t : pose_stamps) stamps_file << "s " << t << '\n';
+  stamps_file.flush();
   const double body_radius = cfg.scenario.vehicle.body_radius_m;
   const bool landed = vehicle.ever_airborne() && vehicle.on_ground();
   lfc::json::Json summary = {

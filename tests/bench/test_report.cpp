@@ -25,7 +25,7 @@ Results sample_results() {
 TEST(Report, RatiosAndGoalsWithoutTheDaemon) {
   Results r = sample_results();
   evaluate_goals(r);
-  ASSERT_EQ(r.goals.size(), 5U);
+  ASSERT_EQ(r.goals.size(), 7U);
   EXPECT_EQ(r.goals[0].name, "e2e_p99_over_dds_p99");
   EXPECT_FALSE(r.goals[0].value.has_value());  // not measured: no pass/fail
   EXPECT_FALSE(r.goals[0].pass.has_value());
@@ -40,11 +40,45 @@ TEST(Report, E2eRatioAndFailingGoal) {
   e.count = 50;
   e.p99_us = 300.0;
   r.e2e = e;
-  r.daemon_cpu_percent = 7.0;
+  r.daemon_cpu_percent = 4.0;
   evaluate_goals(r);
   EXPECT_DOUBLE_EQ(*e2e_ratio(r), 1.5);
   EXPECT_FALSE(*r.goals[0].pass);
-  EXPECT_FALSE(*r.goals[2].pass);  // CPU 7 % > 5 %
+  EXPECT_FALSE(*r.goals[2].pass);  // CPU 4 % > 3 %
+}
+
+TEST(Report, TheE2eGoalIsTighterWithoutLoad) {
+  // GIVEN e2e p99 1.2 x the DDS hop's
+  Results r = sample_results();
+  Percentiles e;
+  e.count = 50;
+  e.p99_us = 240.0;
+  r.e2e = e;
+  // THEN it misses the quiet goal (1.10) and meets the loaded one (1.25)
+  evaluate_goals(r);
+  EXPECT_EQ(r.goals[0].limit, "<= 1.10");
+  EXPECT_FALSE(*r.goals[0].pass);
+  r.load = true;
+  evaluate_goals(r);
+  EXPECT_EQ(r.goals[0].limit, "<= 1.25");
+  EXPECT_TRUE(*r.goals[0].pass);
+}
+
+TEST(Report, ChainGoalsJudgeLfcdsOwnInterval) {
+  Results r = sample_results();
+  evaluate_goals(r);
+  EXPECT_FALSE(r.goals[5].pass.has_value());  // stage B not run: not measured
+  Percentiles c;
+  c.count = 6000;
+  c.p50_us = 25.0;
+  c.p99_us = 140.0;
+  r.chain = c;
+  evaluate_goals(r);
+  EXPECT_EQ(r.goals[5].name, "chain_dds_receive_to_can_write_p50_us");
+  EXPECT_TRUE(*r.goals[5].pass);
+  EXPECT_EQ(r.goals[6].name, "chain_dds_receive_to_can_write_p99_us");
+  EXPECT_FALSE(*r.goals[6].pass);
+  EXPECT_NE(format_json(r).find("\"chain_dds_receive_to_can_write\": {"), std::string::npos);
 }
 
 TEST(Report, P999OnlyWithTenSamplesBeyondItAndFewSamplesAreMarked) {

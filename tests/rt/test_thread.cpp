@@ -441,3 +441,64 @@ TEST(RtThread, AWaitingBodyNeedsEventModeAndBothFunctions) {
   EXPECT_THROW((RtThread{c, lfc::rt::WaitingBody{[](CycleContext&, std::int64_t) {}, nullptr}}), std::invalid_argument);
   EXPECT_NO_THROW((RtThread{c, body}));
 }
+
+// threads.others_cpus (lfcd): a CPU list key of any section, as `cpus` is read.
+TEST(CpuList, AnyKeyIsReadAsIntegerCpusAndBadOnesAreNamed) {
+  const Section s = Section::load_string("others_cpus: [0, 1]\nbad: [1.5]\nneg: [-1]\n", "l.yaml");
+  EXPECT_EQ(lfc::rt::cpus_from_section(s, "others_cpus"), (std::vector<int>{0, 1}));
+  EXPECT_TRUE(lfc::rt::cpus_from_section(s, "absent").empty());
+  try {
+    (void)lfc::rt::cpus_from_section(s, "bad");
+    FAIL() << "1.5 was taken as a CPU";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "l.yaml:2: bad: CPU numbers must be integers");
+  }
+  EXPECT_THROW((void)lfc::rt::cpus_from_section(s, "neg"), ConfigError);
+}
+
+// What lfcd does with threads.others_cpus: the thread that confines itself and every thread it
+// creates afterwards run on the set; it is told the CPUs it had, to give to the RT threads.
+TEST(CpuList, ConfiningReachesTheThreadsCreatedAfterAndReturnsTheOldSet) {
+  cpu_set_t mine;
+  ASSERT_EQ(::sched_getaffinity(0, sizeof mine, &mine), 0);
+  int first = -1;
+  for (int c = 0; c < CPU_SETSIZE && first < 0; ++c) {
+    if (CPU_ISSET(c, &mine)) first = c;
+  }
+  ASSERT_GE(first, 0);
+  std::vector<int> before;
+  int child_cpus = -1;
+  bool child_on_first = false;
+  // In a thread of its own: the test process keeps its CPUs.
+  std::thread confined([&] {
+    before = lfc::rt::confine_library_threads({first});
+    std::thread library([&] {
+      cpu_set_t got;
+      CPU_ZERO(&got);
+      (void)::sched_getaffinity(0, sizeof got, &got);
+      child_cpus = CPU_COUNT(&got);
+      child_on_first = CPU_ISSET(first, &got);
+    });
+    library.join();
+  });
+  confined.join();
+  EXPECT_EQ(static_cast<int>(before.size()), CPU_COUNT(&mine));
+  EXPECT_EQ(child_cpus, 1);
+  EXPECT_TRUE(child_on_first);
+}
+
+TEST(CpuList, ASetOfNoOnlineCpuIsRefusedAndChangesNothing) {
+  std::vector<int> result{42};
+  int cpus_after = -1;
+  cpu_set_t mine;
+  ASSERT_EQ(::sched_getaffinity(0, sizeof mine, &mine), 0);
+  std::thread t([&] {
+    result = lfc::rt::confine_library_threads({CPU_SETSIZE - 1});  // no machine has CPU 1023 online
+    cpu_set_t got;
+    (void)::sched_getaffinity(0, sizeof got, &got);
+    cpus_after = CPU_COUNT(&got);
+  });
+  t.join();
+  EXPECT_TRUE(result.empty());
+  EXPECT_EQ(cpus_after, CPU_COUNT(&mine));
+}

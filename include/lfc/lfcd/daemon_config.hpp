@@ -24,6 +24,7 @@
 #include "lfc/rt/thread.hpp"
 
 #include <string>
+#include <vector>
 
 namespace lfc::lfcd {
 
@@ -39,6 +40,9 @@ struct DaemonConfig : StageConfig {
   rt::ThreadConfig reference_thread;
   rt::ThreadConfig position_thread;
   rt::ThreadConfig can_thread;
+  /// threads.others_cpus: the CPUs of every thread that is not one of the four (the DDS
+  /// library's, the logger's, telemetry, commands, the supervisor); empty: any CPU.
+  std::vector<int> others_cpus;
   TelemetryConfig telemetry;
   LoggingConfig logging;
   dds::DdsConfig dds;

@@ -121,6 +121,18 @@ RtPrivilegeReport rt_privilege_report();
 /// On failure logs the one warning naming CAP_IPC_LOCK / RLIMIT_MEMLOCK. Not RT-safe.
 bool lock_process_memory();
 
+/// The CPU list `key` of `s` (`cpus: [0, 1]`): integers in [0, CPU_SETSIZE); empty when absent.
+/// Throws config::ConfigError naming the key. Not RT-safe.
+std::vector<int> cpus_from_section(const config::Section& s, const std::string& key);
+
+/// Confines the calling thread, and so every thread it creates afterwards without a CPU set of
+/// its own (the DDS library's, the logger's, telemetry, commands), to `cpus`. Returns the CPUs
+/// the caller could run on before (to give back to an RT thread of `cpus: []`, which would
+/// otherwise inherit the confinement); empty when the set is refused (warned once, naming the
+/// set and the reason; nothing changes). Call at start-up, before those threads exist. Not
+/// RT-safe.
+std::vector<int> confine_library_threads(const std::vector<int>& cpus);
+
 /// Sets the stack size of every thread created afterwards without an explicit one (the DDS
 /// library's, the logger's). glibc's default is RLIMIT_STACK (8 MiB), and mlockall makes each
 /// such stack resident: twenty library threads would hold 160 MiB of RAM. Call at start-up,

@@ -139,10 +139,15 @@ mkfifo "$fifos/sim.in" "$fifos/cmd.in" "$fifos/nap" || { echo "sil-flight: canno
 exec 5<>"$fifos/nap"  # never written: `read -t` on it is a sleep without a process
 nap() { [[ $1 == -* || $1 == 0 ]] || read -r -t "$1" -u 5 _; true; }
 log() { printf '[%(%T)T] %s\n' -1 "$*" >> "$out/commands.log"; printf '[%(%T)T] %s\n' -1 "$*" >&2; }
-has() {  # has FILE REGEX: a line of FILE matches REGEX
-  local line
-  while IFS= read -r line; do [[ $line =~ $2 ]] && return 0; done < "$1"
+has() {  # has FILE REGEX [SKIP]: a line of FILE after its first SKIP lines matches REGEX
+  local line n=0 skip=${3:-0}
+  while IFS= read -r line; do n=$((n + 1)); [ $n -gt "$skip" ] && [[ $line =~ $2 ]] && return 0; done < "$1"
   return 1
+}
+lines_in() {  # lines_in FILE: its number of lines
+  local line n=0
+  while IFS= read -r line; do n=$((n + 1)); done < "$1"
+  printf '%s' $n
 }
 line_of() {  # line_of FILE REGEX: the last matching line
   local line found=""
@@ -229,10 +234,13 @@ cmd() {  # cmd KIND [OPTIONS]: a command that must be accepted
 refused() {  # refused KIND [OPTIONS]: a command that must be rejected (its reason is logged)
   if send "$@"; then log "$* ACCEPTED, expected a rejection"; status=1; else log "$* rejected as expected ($(ack_of))"; fi
 }
-mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition matching REGEX
+# lfcd.log's lines before the takeoff was accepted: the flight's transitions come after them. An
+# arm undone on the ground ("ARMED -> DISARMED", retried) must not pass for the flight's end.
+flight_from=0
+mode_is() {  # mode_is REGEX TIMEOUT_S: waits until lfcd logs a transition matching REGEX (after flight_from)
   local until=$((SECONDS + $2))
   while [ $SECONDS -lt $until ]; do
-    has "$out/lfcd.log" "transition $1" && return 0
+    has "$out/lfcd.log" "transition $1" "$flight_from" && return 0
     kill -0 $daemon 2>/dev/null || return 1
     nap 0.5
   done
@@ -313,6 +321,7 @@ while [ $airborne = 0 ] && [ $SECONDS -lt $until ]; do
     if send arm; then log "arm accepted"; armed=1; else log "arm refused (attempt $attempt: $(ack_of))"; fi
   fi
   if [ $armed = 1 ]; then
+    flight_from=$(lines_in "$out/lfcd.log")
     if send takeoff; then log "takeoff accepted"; airborne=1; break; fi
     log "takeoff refused (attempt $attempt: $(ack_of))"
     has "$out/lfcd.log" "transition ARMED -> DISARMED" && armed=0
@@ -389,7 +398,7 @@ else
     # The mission ends in HOLD (then we land), or a failsafe lands the vehicle by itself.
     mode_is "(MISSION -> HOLD|[A-Z]+ -> (LAND|DISARMED))" $((mission_s + 60)) || { log "mission never ended"; status=1; }
     nap "${LFC_SIL_AFTER_S:-0}"  # a failsafe's later steps (HOLD, then LAND) before deciding to land
-    if has "$out/lfcd.log" "transition MISSION -> HOLD" && ! has "$out/lfcd.log" "transition [A-Z]* -> (LAND|DISARMED)"; then
+    if has "$out/lfcd.log" "transition MISSION -> HOLD" && ! has "$out/lfcd.log" "transition [A-Z]* -> (LAND|DISARMED)" "$flight_from"; then
       if [ "$obstacles" = bodies ]; then  # the stale-body rule, in HOLD (no avoidance there)
         echo "bodies_off" >&3; log "obstacle bodies silent"
         wait_log "obstacles: body [0-9]+ .* dropped: no pose for" 10 && log "lfcd reported: $(line_of "$out/lfcd.log" "dropped: no pose")" ||
