@@ -66,7 +66,7 @@ const char* const kUsage =
     "                                [--vehicle LFC_SIM [--vehicle-config FILE]]]\n"
     "  --duration-s N     total run, split into rounds of slices (DDS hop, [lfcd,] lfc\n"
     "                     loops, cyclictest); at least 3; default: 6000 samples of each\n"
-    "                     100 Hz stage (180 s, 240 s with --daemon)\n"
+    "                     100 Hz stage (183 s, 244 s with --daemon)\n"
     "  --slice-ms M       slice length, 200..10000, default 1000\n"
     "  --load             stress-ng loads every CPU and the disk during the run\n"
     "  --json FILE        write the results as JSON\n"
@@ -244,8 +244,12 @@ int run(const Options& opt) {
   res.slice_ms = opt.slice_ms;
   res.slices_per_round = opt.daemon.empty() ? 3 : 4;
   // Each stage runs one slice of every round: a 100 Hz stage gets duration / slices x 100 samples.
-  const double duration_s =
-      opt.duration_s.value_or(static_cast<double>(kSamplesWanted) / 100.0 * static_cast<double>(res.slices_per_round));
+  // The default: every 100 Hz stage gets kSamplesWanted, the loops' first cycle of each slice
+  // (not counted) included: ceil(6000 / 99) = 61 rounds of 1 s slices.
+  const auto per_slice = std::max<std::int64_t>(1, opt.slice_ms / 10 - 1);
+  const auto rounds_wanted = (static_cast<std::int64_t>(kSamplesWanted) + per_slice - 1) / per_slice;
+  const double duration_s = opt.duration_s.value_or(
+      static_cast<double>(rounds_wanted * opt.slice_ms * res.slices_per_round) / 1000.0);
   res.rounds = std::max(1, static_cast<int>(std::lround(duration_s * 1000.0 /
                                                         static_cast<double>(res.slices_per_round * opt.slice_ms))));
   res.duration_s = static_cast<double>(res.rounds * res.slices_per_round * opt.slice_ms) / 1000.0;

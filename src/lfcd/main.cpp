@@ -86,8 +86,11 @@ void print_resolved(const std::string& path, const DaemonConfig& c) {
 }
 
 // Stack of the threads lfcd does not size itself (Fast DDS's, spdlog's): all memory is locked, so
-// glibc's 8 MiB default would be resident for each of them.
-constexpr std::size_t kLibraryThreadStackBytes = 1024 * 1024;
+// glibc's 8 MiB default would be resident for each of them. Measured (2026-12-22, lfc-bench
+// --vehicle, lfcd flying armed without mlockall so that only touched pages are resident): the
+// deepest of the 13 library threads touched 20 KiB of its stack; 256 KiB keeps 12 x that.
+// 1 MiB each cost 9 MiB of VmRSS over this (docs/benchmarks.md, "lfcd's CPU and memory").
+constexpr std::size_t kLibraryThreadStackBytes = 256 * 1024;
 
 int run(int argc, char** argv) {
   if (!rt::set_default_thread_stack(kLibraryThreadStackBytes)) {
