@@ -35,8 +35,9 @@ mission: experiment_arc
 # 2000 us is ample.
 threads:
   # The CPUs of every other thread (the DDS library's receive and event threads, the logger,
-  # telemetry, commands, the supervisor); [] = any. docs/runtime.md, "Placement", has the
-  # measurement behind the shipped placement.
+  # telemetry, commands, the supervisor); [] = any. On a 2-core companion computer, measured
+  # (docs/runtime.md, "Placement"): the four RT threads' cpus: [1] and others_cpus: [0] halve the
+  # chain's latency (DDS receive -> CAN write p50 155 -> 74 us) and cut lfcd's CPU time by a quarter.
   others_cpus: []
   mocap_input:
     name: lfc-mocap
