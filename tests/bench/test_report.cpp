@@ -22,6 +22,16 @@ Results sample_results() {
   return r;
 }
 
+/// sample_results() with stage B's e2e p99 at `p99_us` (the DDS hop's is 200 us).
+Results with_e2e_p99(double p99_us) {
+  Results r = sample_results();
+  Percentiles e;
+  e.count = 50;
+  e.p99_us = p99_us;
+  r.e2e = e;
+  return r;
+}
+
 TEST(Report, RatiosAndGoalsWithoutTheDaemon) {
   Results r = sample_results();
   evaluate_goals(r);
@@ -35,11 +45,7 @@ TEST(Report, RatiosAndGoalsWithoutTheDaemon) {
 }
 
 TEST(Report, E2eRatioAndFailingGoal) {
-  Results r = sample_results();
-  Percentiles e;
-  e.count = 50;
-  e.p99_us = 300.0;
-  r.e2e = e;
+  Results r = with_e2e_p99(300.0);
   r.daemon_cpu_percent = 4.0;
   evaluate_goals(r);
   EXPECT_DOUBLE_EQ(*e2e_ratio(r), 1.5);
@@ -49,11 +55,7 @@ TEST(Report, E2eRatioAndFailingGoal) {
 
 TEST(Report, TheE2eGoalIsTighterWithoutLoad) {
   // GIVEN e2e p99 1.2 x the DDS hop's
-  Results r = sample_results();
-  Percentiles e;
-  e.count = 50;
-  e.p99_us = 240.0;
-  r.e2e = e;
+  Results r = with_e2e_p99(240.0);
   // THEN it misses the quiet goal (1.10) and meets the loaded one (1.25)
   evaluate_goals(r);
   EXPECT_EQ(r.goals[0].limit, "<= 1.10");
