@@ -23,5 +23,8 @@ expect "lfc-bench: bad config: /nonexistent/lfcd.yaml: file not found" --config 
 expect "lfc-bench: publish: --qos-file and --topic are required" publish --domain 1
 expect "lfc-bench: --can-backend: 'vcan' is not one of auto, socketcan, memory" --daemon /bin/true --can-backend vcan
 expect "lfc-bench: --can-backend needs --daemon" --can-backend memory
+expect "lfc-bench: --vehicle needs --daemon" --vehicle /bin/true
+expect "lfc-bench: --vehicle-config needs --vehicle" --daemon /bin/true --vehicle-config config/sim.yaml
+expect "lfc-bench: --vehicle with --can-backend memory: lfcd's in-memory bus has no far end" --daemon /bin/true --vehicle /bin/true --can-backend memory
 [ "$fail" = 0 ] && echo "bad_args_test: all errors named"
 exit "$fail"
